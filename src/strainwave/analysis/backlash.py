@@ -1,0 +1,135 @@
+"""Backlash of the FS teeth in their CS spaces against the material angle phi.
+
+**Definition.**  For the FS tooth at material angle phi (every tooth pair reaches the same
+relative position at the same phi, see :mod:`strainwave.conventions`) and one flank side, the
+backlash is the signed minimum normal clearance between the FS flank and the CS flank of the
+space the tooth sits in, over the radii where both exist (``ra2 <= R <= rf2``)::
+
+    j(phi) = min_R  r_b2 * (eta(R) - zeta_FS(R, phi))
+
+with ``eta`` the CS space half angle and ``zeta_FS`` the FS flank's angle from the space axis at
+radius R.  ``r_b2 * delta`` is the normal distance between two involutes of the CS base circle
+turned by delta against each other, i.e. the exact normal distance from the FS point to the CS
+involute.  Negative values are interference (overlap of material at that radius).  A tooth whose
+flank never reaches the CS tip circle is **disengaged** (``j = +inf``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..conventions import FloatArray
+from ..geometry.involute import InvoluteFlank, inv
+from ..kinematics.motion import tooth_to_cs, wg_angle
+from ..kinematics.neutral_curve import NeutralCurve
+
+__all__ = ["CircularSplineProfile", "backlash_curves", "intervals_where", "engaged_pairs"]
+
+
+@dataclass(frozen=True)
+class CircularSplineProfile:
+    """An involute CS tooth space (one section): half angles per flank and tip / root radii (mm, rad)."""
+
+    theta2_right: float
+    theta2_left: float
+    tip_radius: float
+    root_radius: float
+    base_radius: float
+    pressure_angle: float
+
+    def theta2(self, side: int) -> float:
+        return self.theta2_right if side > 0 else self.theta2_left
+
+    def half_angle(self, radius: FloatArray, side: int) -> FloatArray:
+        """eta(R) of the flank on ``side`` (rad), for R >= base radius."""
+        t = np.sqrt(np.maximum((np.asarray(radius) / self.base_radius) ** 2 - 1.0, 0.0))
+        return self.theta2(side) + float(inv(self.pressure_angle)) - (t - np.arctan(t))
+
+
+def backlash_curves(curve: NeutralCurve, flank: InvoluteFlank, phi: FloatArray, z1: int, z2: int,
+                    profiles: list[CircularSplineProfile], samples: int) -> FloatArray:
+    """Backlash j(phi) of one flank against several CS profiles.
+
+    Parameters
+    ----------
+    curve : neutral curve of the section.
+    flank : the FS flank in S1 over its whole involute (root to tip), ``side`` +-1.
+    phi : (n,) rad, material angles.
+    profiles : CS profiles to test (e.g. the spatial section profile and the planar one).
+    samples : points on the flank.
+
+    Returns
+    -------
+    (len(profiles), n) mm; ``+inf`` where the tooth is disengaged.
+    """
+    phi = np.asarray(phi, dtype=float)
+    out = np.full((len(profiles), phi.size), np.inf)
+    side = flank.side
+    t = flank.samples(samples)
+    r_min_tip = min(p.tip_radius for p in profiles)
+    frame = curve.frame(phi)
+    phi_h = wg_angle(phi, z1, z2)
+    tip = tooth_to_cs(frame, phi_h, flank.points(t[-1:]))[:, 0]
+    live = np.hypot(tip[:, 0], tip[:, 1]) > r_min_tip
+    if not np.any(live):
+        return out
+    idx = np.nonzero(live)[0]
+    fr = type(frame)(frame.point[idx], frame.d_point[idx], frame.normal_angle[idx],
+                     frame.d_normal_angle[idx])
+    x = tooth_to_cs(fr, phi_h[idx], flank.points(t))  # (k, m, 2)
+    r = np.hypot(x[..., 0], x[..., 1])
+    zeta = np.arctan2(x[..., 0], x[..., 1])
+    # which space the tooth sits in: nearest to the tooth's neutral point
+    centre = phi_h[idx] + frame.polar_angle[idx]
+    space = np.round(centre * z2 / (2 * math.pi))
+    zeta = (zeta - (2 * math.pi / z2) * space[:, None]) * side
+    for k, prof in enumerate(profiles):
+        delta = prof.half_angle(r, side) - zeta  # (k, m)
+        inside = (r >= prof.tip_radius) & (r <= prof.root_radius)
+        vals = np.where(inside, delta, np.inf)
+        best = vals.min(axis=1)
+        # add the exact crossings of the tip and root circles (linear interpolation)
+        for bound in (prof.tip_radius, prof.root_radius):
+            below = r < bound
+            cross = below[:, :-1] != below[:, 1:]
+            rows, cols = np.nonzero(cross)
+            if rows.size:
+                r0, r1 = r[rows, cols], r[rows, cols + 1]
+                w = (bound - r0) / (r1 - r0)
+                d = delta[rows, cols] * (1 - w) + delta[rows, cols + 1] * w
+                np.minimum.at(best, rows, d)
+        out[k, idx] = prof.base_radius * best
+    return out
+
+
+def intervals_where(mask: np.ndarray, phi: FloatArray) -> list[tuple[float, float]]:
+    """Contiguous runs of ``mask`` as (phi_lo, phi_hi) pairs (rad), in order."""
+    m = np.asarray(mask, dtype=bool)
+    if not m.any():
+        return []
+    d = np.diff(np.concatenate([[0], m.astype(np.int8), [0]]))
+    starts = np.nonzero(d == 1)[0]
+    ends = np.nonzero(d == -1)[0] - 1
+    return [(float(phi[a]), float(phi[b])) for a, b in zip(starts, ends, strict=True)]
+
+
+def engaged_pairs(meshing: np.ndarray, phi: FloatArray, z1: int, waves: int,
+                  offsets: FloatArray) -> np.ndarray:
+    """Number of tooth pairs meshing at each reference offset, over all waves.
+
+    ``meshing`` is a boolean (n,) array over ``phi`` (one wave period, uniform step); the teeth
+    at ``offset + 2 pi i / z1`` that fall in the period are counted and the count is multiplied
+    by the number of waves (every wave repeats the same picture).
+    """
+    phi = np.asarray(phi, dtype=float)
+    step = phi[1] - phi[0]
+    pitch = 2 * math.pi / z1
+    period = 2 * math.pi / waves
+    per_wave = int(round(z1 / waves))
+    i = np.arange(per_wave)
+    pos = phi[0] + np.mod(np.asarray(offsets)[:, None] + i[None, :] * pitch - phi[0], period)
+    j = np.clip(np.rint((pos - phi[0]) / step).astype(int), 0, phi.size - 1)
+    return waves * np.asarray(meshing)[j].sum(axis=1)

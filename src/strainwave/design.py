@@ -1,0 +1,297 @@
+"""The design pipeline: DesignParams -> DesignResult (pure numerics, no I/O).
+
+For every transverse section: the deformed neutral curve (shape x coning), the envelope of both
+FS flanks, the per-flank involute fit (theta2, space width, x2), the CS tip and root radii, the
+conjugate interval, the backlash of both flanks over the half-wave for the spatial profile and
+for the planar one (the reference section's profile used everywhere), meshing intervals,
+engaged tooth pairs and the radial clearance checks (THEORY section 4).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .analysis.backlash import CircularSplineProfile, backlash_curves, engaged_pairs, intervals_where
+from .conjugate.envelope import EnvelopeResult, solve_envelope
+from .conventions import FloatArray
+from .errors import DesignError
+from .fitting.involute_fit import FlankFit, fit_involute_flank
+from .geometry.involute import InvoluteFlank
+from .kinematics.coning import section_displacements
+from .kinematics.neutral_curve import ExactCurve, FirstOrderCurve, NeutralCurve
+from .kinematics.shapes import make_shape
+from .params import DesignParams, GearGeometry, Kinematics
+from .tolerances import DEFAULT_TOLERANCES, Tolerances
+
+__all__ = ["FlankAnalysis", "SectionResult", "PlanarResult", "DesignResult", "design",
+           "section_curve", "fs_flanks"]
+
+Progress = Callable[[int, int, str], None]
+
+
+@dataclass(frozen=True)
+class FlankAnalysis:
+    """Backlash of one flank side in one section.
+
+    backlash : (n,) mm over ``DesignResult.phi``; +inf where disengaged.
+    mesh_intervals : list of (lo, hi) rad where |j| <= threshold.
+    interference_intervals : list of (lo, hi) rad where j < -threshold.
+    min_backlash : mm, the minimum over the engaged positions.
+    """
+
+    side: int
+    backlash: FloatArray = field(repr=False)
+    mesh_intervals: list[tuple[float, float]]
+    interference_intervals: list[tuple[float, float]]
+    min_backlash: float
+    min_backlash_phi: float
+
+    @property
+    def mesh_interval(self) -> tuple[float, float] | None:
+        """The longest meshing run (rad), or None."""
+        if not self.mesh_intervals:
+            return None
+        return max(self.mesh_intervals, key=lambda iv: iv[1] - iv[0])
+
+
+@dataclass(frozen=True)
+class SectionResult:
+    """Everything computed in one transverse section (mm, rad)."""
+
+    index: int
+    axial_position: float
+    w0: float
+    envelope: dict[int, EnvelopeResult] = field(repr=False)
+    fit: dict[int, FlankFit] = field(repr=False)
+    profile: CircularSplineProfile
+    space_width: float
+    x2: float
+    conjugate_interval: dict[int, tuple[float, float] | None]
+    flanks: dict[int, FlankAnalysis] = field(repr=False)
+    planar_flanks: dict[int, FlankAnalysis] = field(repr=False)
+    radial_clearance: dict[str, float]
+    engaged_pairs: dict[str, float]
+
+    @property
+    def theta2(self) -> float:
+        return self.profile.theta2_right
+
+    @property
+    def fit_max_deviation(self) -> float:
+        return max(f.max_deviation for f in self.fit.values())
+
+
+@dataclass(frozen=True)
+class PlanarResult:
+    """The planar comparison: one CS profile (that of ``reference_section``) everywhere."""
+
+    reference_section: int
+    profile: CircularSplineProfile
+    space_width: float
+    x2: float
+
+
+@dataclass(frozen=True)
+class DesignResult:
+    """The full spatial design and its planar comparison."""
+
+    params: DesignParams
+    geometry: GearGeometry
+    phi: FloatArray = field(repr=False)
+    sections: list[SectionResult]
+    planar: PlanarResult
+    meshing_zone: dict[str, float]
+    meshing_zone_left: dict[str, float]
+    engaged_pairs_spatial: dict[str, float]
+    engaged_pairs_planar: dict[str, float]
+    curves: list[NeutralCurve] = field(repr=False)
+
+    def section(self, index: int) -> SectionResult:
+        """Section by its 1-based index."""
+        return self.sections[index - 1]
+
+
+def fs_flanks(geom: GearGeometry, r_lo: float) -> dict[int, InvoluteFlank]:
+    """Right (+1) and left (-1) FS involute flanks from radius ``r_lo`` to the tip."""
+    right = InvoluteFlank.between_radii(geom.rb1, geom.theta1, geom.pressure_angle,
+                                        geom.neutral_radius, r_lo, geom.ra1, 1)
+    return {1: right, -1: right.mirrored()}
+
+
+def section_curve(params: DesignParams, w0: float,
+                  tolerances: Tolerances = DEFAULT_TOLERANCES) -> NeutralCurve:
+    """The deformed neutral curve of a section with major-axis displacement ``w0``."""
+    geom = params.gear.geometry
+    shape = make_shape(params.wave_generator, geom.wave_count)
+    if params.analysis.kinematics is Kinematics.EXACT:
+        return ExactCurve(shape, w0, geom.neutral_radius, tolerances.exact_kinematics_samples,
+                          tolerances.newton_polish_steps)
+    return FirstOrderCurve(shape, w0, geom.neutral_radius)
+
+
+def _cs_profile(params: DesignParams, data: dict, x2_ref: float) -> CircularSplineProfile:
+    geom, gp = params.gear.geometry, params.gear
+    x2 = data["x2"]
+    shift = (x2 - x2_ref) * geom.module if gp.circular_spline_radii_follow_shift else 0.0
+    ra2 = (gp.circular_spline_tip_radius + shift if gp.circular_spline_tip_radius is not None
+           else geom.cs_tip_radius(x2))
+    rf2 = (gp.circular_spline_root_radius + shift if gp.circular_spline_root_radius is not None
+           else geom.cs_root_radius(x2))
+    return CircularSplineProfile(data["fit"][1].theta2, data["fit"][-1].theta2, ra2, rf2,
+                                 geom.rb2, geom.pressure_angle)
+
+
+def _flank_analysis(side: int, j: FloatArray, phi: FloatArray, thr: float) -> FlankAnalysis:
+    engaged = np.isfinite(j)
+    if engaged.any():
+        jj = np.where(engaged, j, np.inf)
+        i = int(np.argmin(jj))
+        jmin, jphi = float(jj[i]), float(phi[i])
+    else:
+        jmin, jphi = math.inf, math.nan
+    return FlankAnalysis(side, j, intervals_where(meshing_mask(j, thr), phi),
+                         intervals_where(j < -thr, phi), jmin, jphi)
+
+
+def meshing_mask(j: FloatArray, thr: float) -> np.ndarray:
+    """Positions of conjugate meshing: ``|j| <= thr`` in runs that do not border on
+    interference (``j < -thr``).  A near-zero run at the edge of an interference run is the
+    entry into or exit from interference, and is reported as part of it, not as meshing."""
+    near = np.abs(j) <= thr
+    bad = j < -thr
+    if not bad.any():
+        return near
+    d = np.diff(np.concatenate([[0], near.astype(np.int8), [0]]))
+    starts, ends = np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]
+    out = near.copy()
+    for a, b in zip(starts, ends, strict=True):
+        if (a > 0 and bad[a - 1]) or (b < j.size and bad[b]):
+            out[a:b] = False
+    return out
+
+
+def _measure(masks: list[np.ndarray], step: float) -> float:
+    union = np.zeros_like(masks[0], dtype=bool)
+    for m in masks:
+        union |= m
+    return float(union.sum() * step)
+
+
+def _pairs_stats(counts: np.ndarray) -> dict[str, float]:
+    return {"min": int(counts.min()), "max": int(counts.max()), "mean": float(counts.mean())}
+
+
+def design(params: DesignParams, *, progress: Progress | None = None,
+           tolerances: Tolerances = DEFAULT_TOLERANCES) -> DesignResult:
+    """Compute the spatial CS design of ``params``.
+
+    Raises
+    ------
+    DesignError
+        If a section has no conjugate contact, or the teeth cannot disengage / clear radially.
+    """
+    geom = params.gear.geometry
+    gp, an, cup = params.gear, params.analysis, params.cup
+    waves = geom.wave_count
+    w0_ref = params.wave_generator.deformation_coefficient * geom.module
+    w0s = section_displacements(cup, w0_ref)
+    positions = cup.axial_positions()
+    half = math.pi / waves
+    n_phi = int(round(2 * half / an.backlash_step))
+    phi = -half + np.arange(n_phi) * (2 * half / n_phi)
+    step = 2 * half / n_phi
+    active = fs_flanks(geom, geom.form_radius)
+    full = fs_flanks(geom, max(geom.rf1, geom.rb1 * (1 + 1e-12)))
+    t_active = active[1].samples(an.flank_samples)
+    n = len(w0s)
+    total_steps = 2 * n
+
+    curves: list[NeutralCurve] = []
+    partial: list[dict] = []
+    for k, w0 in enumerate(w0s):
+        if progress:
+            progress(k, total_steps, f"section {k + 1}: envelope and fit")
+        curve = section_curve(params, w0, tolerances)
+        curves.append(curve)
+        env: dict[int, EnvelopeResult] = {}
+        fits: dict[int, FlankFit] = {}
+        for side, fl in active.items():
+            try:
+                e = solve_envelope(curve, fl, t_active, geom.z1, geom.z2,
+                                   binding_base_radius=geom.rb2, waves=waves,
+                                   tolerances=tolerances)
+            except DesignError as exc:
+                raise DesignError(f"section {k + 1} (w0 = {w0:.4f} mm): {exc}") from None
+            env[side] = e
+            fits[side] = fit_involute_flank(e.radius, e.angle * side, geom.pressure_angle,
+                                            geom.rb2, an.fit_method)
+        e2 = geom.r2 * (fits[1].theta2 + fits[-1].theta2)
+        partial.append({"env": env, "fit": fits, "e2": e2,
+                        "x2": geom.x2_from_space_width(e2)})
+    ref_cup = cup.reference_index
+    for data in partial:
+        data["profile"] = _cs_profile(params, data, partial[ref_cup]["x2"])
+
+    ref = (an.planar_reference_section or (cup.reference_index + 1)) - 1
+    planar = PlanarResult(ref + 1, partial[ref]["profile"], partial[ref]["e2"], partial[ref]["x2"])
+    thr = an.backlash_threshold
+    offsets = np.arange(0.0, 2 * math.pi / geom.z1, step)
+    sections: list[SectionResult] = []
+    masks: dict[str, dict[int, list[np.ndarray]]] = {"spatial": {1: [], -1: []},
+                                                      "planar": {1: [], -1: []}}
+    any_sp = np.zeros(offsets.size)
+    pairs_sp_all: list[np.ndarray] = []
+    pairs_pl_all: list[np.ndarray] = []
+    for k, data in enumerate(partial):
+        if progress:
+            progress(n + k, total_steps, f"section {k + 1}: backlash")
+        curve = curves[k]
+        prof = data["profile"]
+        flanks: dict[int, FlankAnalysis] = {}
+        pflanks: dict[int, FlankAnalysis] = {}
+        conj: dict[int, tuple[float, float] | None] = {}
+        for side in (1, -1):
+            j = backlash_curves(curve, full[side], phi, geom.z1, geom.z2,
+                                [prof, planar.profile], an.flank_samples)
+            flanks[side] = _flank_analysis(side, j[0], phi, thr)
+            pflanks[side] = _flank_analysis(side, j[1], phi, thr)
+            masks["spatial"][side].append(meshing_mask(j[0], thr))
+            masks["planar"][side].append(meshing_mask(j[1], thr))
+            e = data["env"][side]
+            band = (e.radius >= prof.tip_radius) & (e.radius <= prof.root_radius)
+            conj[side] = (float(e.phi[band].min()), float(e.phi[band].max())) if band.any() else None
+        mesh_sp = masks["spatial"][1][-1] | masks["spatial"][-1][-1]
+        mesh_pl = masks["planar"][1][-1] | masks["planar"][-1][-1]
+        c_sp = engaged_pairs(mesh_sp, phi, geom.z1, waves, offsets)
+        c_pl = engaged_pairs(mesh_pl, phi, geom.z1, waves, offsets)
+        pairs_sp_all.append(c_sp)
+        pairs_pl_all.append(c_pl)
+        wmin, wmax = curve.radial_displacement_range()
+        rc = {
+            "tip_to_root_major_mm": prof.root_radius - (geom.ra1 + wmax),
+            "root_to_tip_major_mm": prof.tip_radius - (geom.rf1 + wmax),
+            "tip_to_tip_minor_mm": prof.tip_radius - (geom.ra1 + wmin),
+        }
+        sections.append(SectionResult(
+            index=k + 1, axial_position=positions[k], w0=w0s[k], envelope=data["env"],
+            fit=data["fit"], profile=prof, space_width=data["e2"], x2=data["x2"],
+            conjugate_interval=conj, flanks=flanks, planar_flanks=pflanks,
+            radial_clearance=rc, engaged_pairs=_pairs_stats(c_sp)))
+        any_sp = np.maximum(any_sp, c_sp)
+    zone = {"spatial": _measure(masks["spatial"][1], step),
+            "planar": _measure(masks["planar"][1], step)}
+    zone_l = {"spatial": _measure(masks["spatial"][-1], step),
+              "planar": _measure(masks["planar"][-1], step)}
+    if progress:
+        progress(total_steps, total_steps, "done")
+    return DesignResult(
+        params=params, geometry=geom, phi=phi, sections=sections, planar=planar,
+        meshing_zone=zone, meshing_zone_left=zone_l,
+        engaged_pairs_spatial=_pairs_stats(np.max(pairs_sp_all, axis=0)),
+        engaged_pairs_planar=_pairs_stats(np.max(pairs_pl_all, axis=0)),
+        curves=curves,
+    )
