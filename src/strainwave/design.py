@@ -174,6 +174,28 @@ def meshing_mask(j: FloatArray, thr: float) -> np.ndarray:
     return out
 
 
+def _require_working(index: int, w0: float, rc: dict[str, float],
+                     conj: dict[int, tuple[float, float] | None]) -> None:
+    """Raise DesignError for a section that cannot work."""
+    what = {
+        "tip_to_tip_minor_mm": "the FS tip does not clear the CS tip on the minor axis (the teeth "
+                               "cannot disengage: interference all round); increase "
+                               "wave_generator.deformation_coefficient or the CS tip radius",
+        "tip_to_root_major_mm": "the FS tip hits the CS root on the major axis; reduce the "
+                                "deformation or increase the CS root radius",
+        "root_to_tip_major_mm": "the CS tip hits the FS root on the major axis; reduce the "
+                                "deformation or increase the CS tip radius",
+    }
+    for key, msg in what.items():
+        if rc[key] <= 0:
+            raise DesignError(f"section {index} (w0 = {w0:.4f} mm): radial clearance {key[:-3]} "
+                              f"= {rc[key] * 1e3:.1f} um <= 0: {msg}")
+    if conj[1] is None or conj[-1] is None:
+        raise DesignError(f"section {index} (w0 = {w0:.4f} mm): no conjugate contact on the active "
+                          "CS flank (the envelope never reaches between the CS tip and root "
+                          "circles); increase wave_generator.deformation_coefficient")
+
+
 def _measure(masks: list[np.ndarray], step: float) -> float:
     union = np.zeros_like(masks[0], dtype=bool)
     for m in masks:
@@ -276,6 +298,7 @@ def design(params: DesignParams, *, progress: Progress | None = None,
             "root_to_tip_major_mm": prof.tip_radius - (geom.rf1 + wmax),
             "tip_to_tip_minor_mm": prof.tip_radius - (geom.ra1 + wmin),
         }
+        _require_working(k + 1, w0s[k], rc, conj)
         sections.append(SectionResult(
             index=k + 1, axial_position=positions[k], w0=w0s[k], envelope=data["env"],
             fit=data["fit"], profile=prof, space_width=data["e2"], x2=data["x2"],

@@ -1,0 +1,311 @@
+"""Thin raw-OCP helpers: edges from point rows, loft shells, sewing, volumes, I/O.
+
+Points are ``(n, 2)`` rows in the CS frame (mm) placed in the plane ``z`` (mm); see
+:mod:`strainwave.cad`.  Every B-spline is interpolated with the *same* parameter array in every
+section (``numpy.linspace(0, 1, n)``), so the sections of one face share one knot vector and the
+loft keeps exactly one face per edge (CAD-NOTES).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import pathlib
+import tempfile
+from collections.abc import Sequence
+
+import numpy as np
+from OCP.BRep import BRep_Builder
+from OCP.BRepAlgoAPI import BRepAlgoAPI_Common, BRepAlgoAPI_Section
+from OCP.BRepBndLib import BRepBndLib
+from OCP.BRepBuilderAPI import (
+    BRepBuilderAPI_MakeEdge,
+    BRepBuilderAPI_MakeFace,
+    BRepBuilderAPI_MakeSolid,
+    BRepBuilderAPI_MakeWire,
+    BRepBuilderAPI_Sewing,
+    BRepBuilderAPI_Transform,
+)
+from OCP.BRepCheck import BRepCheck_Analyzer
+from OCP.BRepGProp import BRepGProp
+from OCP.BRepLib import BRepLib
+from OCP.BRepMesh import BRepMesh_IncrementalMesh
+from OCP.BRepOffsetAPI import BRepOffsetAPI_ThruSections
+from OCP.Bnd import Bnd_Box
+from OCP.collections import HArray1_double, HArray1_gp_Pnt
+from OCP.GC import GC_MakeArcOfCircle
+from OCP.GeomAPI import GeomAPI_Interpolate
+from OCP.gp import gp_Ax1, gp_Dir, gp_Pln, gp_Pnt, gp_Trsf
+from OCP.GProp import GProp_GProps
+from OCP.IFSelect import IFSelect_RetDone
+from OCP.ShapeFix import ShapeFix_Face
+from OCP.STEPControl import STEPControl_AsIs, STEPControl_Reader, STEPControl_Writer
+from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE, TopAbs_SHELL, TopAbs_SOLID
+from OCP.TopExp import TopExp_Explorer
+from OCP.TopLoc import TopLoc_Location
+from OCP.TopoDS import TopoDS, TopoDS_Compound, TopoDS_Shape, TopoDS_Wire
+
+from . import CadError
+from .profiles import EdgeSpec
+
+__all__ = ["VOLUME_TOLERANCE", "edge", "wire", "loft_shell", "planar_face", "sew_solid",
+           "volume", "bbox", "is_valid", "count", "solids", "rotate_z", "write_step",
+           "read_step", "mesh", "common", "section_edges", "compound"]
+
+#: Relative error bound passed to the adaptive volume integration.  The default (non-adaptive)
+#: integration was 33 % off on many-knot lofts (CAD-NOTES); 1e-6 keeps the integration error
+#: 1000x below the 0.1 % acceptance band.
+VOLUME_TOLERANCE = 1e-6
+
+#: Interpolation tolerance of GeomAPI_Interpolate (mm): coincident-point guard only.
+_INTERP_TOL = 1e-9
+
+
+def _pnt(p: Sequence[float], z: float) -> gp_Pnt:
+    return gp_Pnt(float(p[0]), float(p[1]), float(z))
+
+
+def _spline(points: np.ndarray, z: float, periodic: bool = False):
+    n = points.shape[0]
+    arr = HArray1_gp_Pnt(1, n)
+    par = HArray1_double(1, n)
+    u = np.linspace(0.0, 1.0, n)
+    for i in range(n):
+        arr.SetValue(i + 1, _pnt(points[i], z))
+        par.SetValue(i + 1, float(u[i]))
+    if periodic:
+        interp = GeomAPI_Interpolate(arr, periodic, _INTERP_TOL)
+    else:
+        interp = GeomAPI_Interpolate(arr, par, periodic, _INTERP_TOL)
+    interp.Perform()
+    if not interp.IsDone():
+        raise CadError(f"B-spline interpolation through {n} points failed at z = {z:.4f} mm")
+    return interp.Curve()
+
+
+def edge(spec: EdgeSpec, z: float):
+    """One OCC edge from an :class:`EdgeSpec` in the plane ``z``."""
+    p = spec.points
+    if spec.kind == "spline":
+        return BRepBuilderAPI_MakeEdge(_spline(p, z)).Edge()
+    if spec.kind == "periodic":
+        return BRepBuilderAPI_MakeEdge(_spline(p, z, periodic=True)).Edge()
+    if spec.kind == "arc":
+        arc = GC_MakeArcOfCircle(_pnt(p[0], z), _pnt(p[1], z), _pnt(p[2], z)).Value()
+        return BRepBuilderAPI_MakeEdge(arc).Edge()
+    if spec.kind == "line":
+        return BRepBuilderAPI_MakeEdge(_pnt(p[0], z), _pnt(p[1], z)).Edge()
+    raise CadError(f"unknown edge kind {spec.kind!r}")
+
+
+def wire(specs: Sequence[EdgeSpec], z: float) -> TopoDS_Wire:
+    """A closed wire of consecutive edges (the specs must join end to start)."""
+    mk = BRepBuilderAPI_MakeWire()
+    for s in specs:
+        mk.Add(edge(s, z))
+        if not mk.IsDone():
+            raise CadError(f"wire construction failed at z = {z:.4f} mm (edges do not join)")
+    w = mk.Wire()
+    if not w.Closed():
+        raise CadError(f"section wire at z = {z:.4f} mm is not closed")
+    return w
+
+
+def loft_shell(wires: Sequence[TopoDS_Wire], ruled: bool) -> TopoDS_Shape:
+    """Shell through section wires (ThruSections, not solid; one face per edge)."""
+    ts = BRepOffsetAPI_ThruSections(False, ruled, 1e-6)
+    ts.CheckCompatibility(False)
+    for w in wires:
+        ts.AddWire(w)
+    ts.Build()
+    if not ts.IsDone():
+        raise CadError("loft through the section wires failed")
+    return ts.Shape()
+
+
+def planar_face(outer: TopoDS_Wire, inner: TopoDS_Wire | None = None) -> TopoDS_Shape:
+    """Planar face bounded by ``outer`` with an optional hole ``inner``."""
+    mk = BRepBuilderAPI_MakeFace(outer, True)
+    if inner is not None:
+        mk.Add(TopoDS.Wire_s(inner.Reversed()))
+    if not mk.IsDone():
+        raise CadError("planar cap face failed")
+    fix = ShapeFix_Face(mk.Face())
+    fix.FixOrientation()
+    fix.Perform()
+    return fix.Face()
+
+
+def sew_solid(shapes: Sequence[TopoDS_Shape], tolerance: float = 1e-5) -> TopoDS_Shape:
+    """Sew faces/shells into one closed shell and make an outward-oriented solid."""
+    sew = BRepBuilderAPI_Sewing(tolerance)
+    for s in shapes:
+        sew.Add(s)
+    sew.Perform()
+    sewn = sew.SewedShape()
+    shells = []
+    exp = TopExp_Explorer(sewn, TopAbs_SHELL)
+    while exp.More():
+        shells.append(TopoDS.Shell_s(exp.Current()))
+        exp.Next()
+    if len(shells) != 1:
+        raise CadError(f"sewing gave {len(shells)} shells, expected 1 closed shell")
+    if sew.NbFreeEdges() != 0:
+        raise CadError(f"sewn shell has {sew.NbFreeEdges()} free edges: not closed")
+    mk = BRepBuilderAPI_MakeSolid(shells[0])
+    solid = mk.Solid()
+    BRepLib.OrientClosedSolid_s(solid)
+    return solid
+
+
+def volume(shape: TopoDS_Shape, tolerance: float = VOLUME_TOLERANCE) -> float:
+    """Volume (mm^3) by adaptive Gauss integration with relative error ``tolerance``."""
+    props = GProp_GProps()
+    BRepGProp.VolumeProperties_s(shape, props, tolerance)
+    return float(props.Mass())
+
+
+def bbox(shape: TopoDS_Shape) -> np.ndarray:
+    """Tight bounding box ``(2, 3)`` (min row, max row), mm."""
+    box = Bnd_Box()
+    BRepBndLib.AddOptimal_s(shape, box, False, False)
+    xmin, ymin, zmin, xmax, ymax, zmax = box.Get()
+    return np.array([[xmin, ymin, zmin], [xmax, ymax, zmax]])
+
+
+def is_valid(shape: TopoDS_Shape) -> bool:
+    """OCC shape check (BRepCheck_Analyzer)."""
+    return bool(BRepCheck_Analyzer(shape).IsValid())
+
+
+def count(shape: TopoDS_Shape, kind: str) -> int:
+    """Number of sub-shapes of ``kind`` in {'solid', 'face', 'edge'}."""
+    t = {"solid": TopAbs_SOLID, "face": TopAbs_FACE, "edge": TopAbs_EDGE}[kind]
+    n = 0
+    exp = TopExp_Explorer(shape, t)
+    while exp.More():
+        n += 1
+        exp.Next()
+    return n
+
+
+def solids(shape: TopoDS_Shape) -> list[TopoDS_Shape]:
+    """The solids of a shape."""
+    out = []
+    exp = TopExp_Explorer(shape, TopAbs_SOLID)
+    while exp.More():
+        out.append(exp.Current())
+        exp.Next()
+    return out
+
+
+def rotate_z(shape: TopoDS_Shape, angle: float) -> TopoDS_Shape:
+    """Turn a shape about the gear axis by ``angle`` (rad) in the library's sense (from +y
+    towards +x, i.e. clockwise seen from +z, see :mod:`strainwave.conventions`)."""
+    tr = gp_Trsf()
+    tr.SetRotation(gp_Ax1(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1)), -angle)
+    return BRepBuilderAPI_Transform(shape, tr, True).Shape()
+
+
+def compound(shapes: Sequence[TopoDS_Shape]) -> TopoDS_Compound:
+    """A compound of shapes."""
+    comp = TopoDS_Compound()
+    b = BRep_Builder()
+    b.MakeCompound(comp)
+    for s in shapes:
+        b.Add(comp, s)
+    return comp
+
+
+def atomic_path(path: pathlib.Path) -> pathlib.Path:
+    """A temporary path in the directory of ``path`` (same filesystem, so os.replace is atomic)."""
+    fd, tmp = tempfile.mkstemp(prefix="." + path.name + ".", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    return pathlib.Path(tmp)
+
+
+def write_step(shape: TopoDS_Shape, path: pathlib.Path) -> None:
+    """Write one shape to STEP (mm) atomically.  The OCCT writer prints statistics to stdout;
+    nothing here parses stdout."""
+    tmp = atomic_path(path)
+    try:
+        w = STEPControl_Writer()
+        w.Transfer(shape, STEPControl_AsIs)
+        if w.Write(str(tmp)) != IFSelect_RetDone:
+            raise CadError(f"STEP writer failed for {path.name}")
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def read_step(path: pathlib.Path) -> TopoDS_Shape:
+    """Read a STEP file into one shape."""
+    r = STEPControl_Reader()
+    if r.ReadFile(str(path)) != IFSelect_RetDone:
+        raise CadError(f"cannot read STEP file {path}")
+    r.TransferRoots()
+    return r.OneShape()
+
+
+def mesh(shape: TopoDS_Shape, deflection: float, angular: float = 0.2
+         ) -> tuple[np.ndarray, np.ndarray]:
+    """Triangulate: vertices ``(n, 3)`` mm and triangles ``(m, 3)`` int, outward oriented."""
+    BRepMesh_IncrementalMesh(shape, deflection, False, angular, True)
+    from OCP.BRep import BRep_Tool
+    from OCP.TopAbs import TopAbs_REVERSED
+
+    verts, tris, off = [], [], 0
+    exp = TopExp_Explorer(shape, TopAbs_FACE)
+    while exp.More():
+        face = TopoDS.Face_s(exp.Current())
+        loc = TopLoc_Location()
+        tri = BRep_Tool.Triangulation_s(face, loc)
+        if tri is None:
+            raise CadError("face without triangulation")
+        tr = loc.Transformation()
+        nv = tri.NbNodes()
+        v = np.empty((nv, 3))
+        for i in range(nv):
+            p = tri.Node(i + 1).Transformed(tr)
+            v[i] = (p.X(), p.Y(), p.Z())
+        nt = tri.NbTriangles()
+        t = np.empty((nt, 3), dtype=np.int64)
+        for i in range(nt):
+            t[i] = tri.Triangle(i + 1).Get()
+        t -= 1
+        if face.Orientation() == TopAbs_REVERSED:
+            t = t[:, ::-1]
+        verts.append(v)
+        tris.append(t + off)
+        off += nv
+        exp.Next()
+    return np.concatenate(verts), np.concatenate(tris)
+
+
+def common(a: TopoDS_Shape, b: TopoDS_Shape) -> TopoDS_Shape:
+    """Exact boolean intersection (check the result by its volume, CAD-NOTES)."""
+    op = BRepAlgoAPI_Common(a, b)
+    op.Build()
+    if not op.IsDone():
+        raise CadError("OCC common() failed")
+    return op.Shape()
+
+
+def section_edges(shape: TopoDS_Shape, z: float) -> list[TopoDS_Shape]:
+    """Edges of the intersection of ``shape`` with the plane ``z`` (mm)."""
+    sec = BRepAlgoAPI_Section(shape, gp_Pln(gp_Pnt(0, 0, z), gp_Dir(0, 0, 1)), False)
+    sec.ComputePCurveOn1(True)
+    sec.Approximation(True)
+    sec.Build()
+    if not sec.IsDone():
+        raise CadError(f"plane section at z = {z:.4f} mm failed")
+    out = []
+    exp = TopExp_Explorer(sec.Shape(), TopAbs_EDGE)
+    while exp.More():
+        out.append(exp.Current())
+        exp.Next()
+    return out
+
+
+_ = math  # keep the import list stable for type checkers

@@ -1,0 +1,1 @@
+"""Input and output adapters (TOML config, JSON results, tables, DXF)."""
