@@ -90,7 +90,7 @@ def backlash_curves(curve: NeutralCurve, flank: InvoluteFlank, phi: FloatArray, 
         delta = prof.half_angle(r, side) - zeta  # (k, m)
         inside = (r >= prof.tip_radius) & (r <= prof.root_radius)
         vals = np.where(inside, delta, np.inf)
-        best = vals.min(axis=1)
+        best = _refined_min(vals, t)
         # add the exact crossings of the tip and root circles (linear interpolation)
         for bound in (prof.tip_radius, prof.root_radius):
             below = r < bound
@@ -103,6 +103,30 @@ def backlash_curves(curve: NeutralCurve, flank: InvoluteFlank, phi: FloatArray, 
                 np.minimum.at(best, rows, d)
         out[k, idx] = prof.base_radius * best
     return out
+
+
+def _refined_min(vals: FloatArray, t: FloatArray) -> FloatArray:
+    """Row minima of ``vals`` sampled at ``t``, refined by the parabola through the smallest
+    sample and its two neighbours (an interior minimum of a smooth gap is then found to third
+    order in the sample spacing instead of second)."""
+    i = np.argmin(vals, axis=1)
+    rows = np.arange(vals.shape[0])
+    best = vals[rows, i]
+    ok = (i > 0) & (i < vals.shape[1] - 1)
+    r, c = rows[ok], i[ok]
+    y0, y1, y2 = vals[r, c - 1], vals[r, c], vals[r, c + 1]
+    fin = np.isfinite(y0) & np.isfinite(y2)
+    r, c, y0, y1, y2 = r[fin], c[fin], y0[fin], y1[fin], y2[fin]
+    x0, x1, x2 = t[c - 1], t[c], t[c + 1]
+    s01 = (y1 - y0) / (x1 - x0)
+    s12 = (y2 - y1) / (x2 - x1)
+    a = (s12 - s01) / (x2 - x0)
+    good = a > 0
+    xs = np.where(good, 0.5 * (x0 + x1) - s01 / np.where(good, 2 * a, 1.0), x1)
+    xs = np.clip(xs, x0, x2)
+    ys = y0 + s01 * (xs - x0) + a * (xs - x0) * (xs - x1)
+    best[r] = np.where(good, np.minimum(ys, y1), y1)
+    return best
 
 
 def intervals_where(mask: np.ndarray, phi: FloatArray) -> list[tuple[float, float]]:

@@ -127,7 +127,7 @@ def planar_face(outer: TopoDS_Wire, inner: TopoDS_Wire | None = None) -> TopoDS_
     """Planar face bounded by ``outer`` with an optional hole ``inner``."""
     mk = BRepBuilderAPI_MakeFace(outer, True)
     if inner is not None:
-        mk.Add(TopoDS.Wire_s(inner.Reversed()))
+        mk.Add(TopoDS.Wire(inner.Reversed()))
     if not mk.IsDone():
         raise CadError("planar cap face failed")
     fix = ShapeFix_Face(mk.Face())
@@ -146,7 +146,7 @@ def sew_solid(shapes: Sequence[TopoDS_Shape], tolerance: float = 1e-5) -> TopoDS
     shells = []
     exp = TopExp_Explorer(sewn, TopAbs_SHELL)
     while exp.More():
-        shells.append(TopoDS.Shell_s(exp.Current()))
+        shells.append(TopoDS.Shell(exp.Current()))
         exp.Next()
     if len(shells) != 1:
         raise CadError(f"sewing gave {len(shells)} shells, expected 1 closed shell")
@@ -258,7 +258,7 @@ def mesh(shape: TopoDS_Shape, deflection: float, angular: float = 0.2
     verts, tris, off = [], [], 0
     exp = TopExp_Explorer(shape, TopAbs_FACE)
     while exp.More():
-        face = TopoDS.Face_s(exp.Current())
+        face = TopoDS.Face(exp.Current())
         loc = TopLoc_Location()
         tri = BRep_Tool.Triangulation_s(face, loc)
         if tri is None:

@@ -1,0 +1,308 @@
+"""Section loops of the solids as pure-numpy edge lists (no OCP).
+
+Every solid is built from transverse *section loops*: ordered lists of :class:`EdgeSpec`
+(a B-spline through ``(n, 2)`` points, a three-point arc or a line) in the CS frame of
+:mod:`strainwave.conventions` (a direction at angle ``a`` is ``(sin a, cos a)``).  Going along a
+loop the angle increases.  The same point counts are used in every section so the lofted faces
+share one parameterisation.
+
+Tooth placement with the CS fixed and the WG at angle ``phi_H``: the FS body has turned by
+``-(z2 - z1)/z1 phi_H``, so FS tooth ``i`` has the material angle
+``phi_i = -(z2/z1) phi_H + 2 pi i / z1`` and sits in CS space ``i`` (tooth 0 in space 0 at
+``phi_H = 0``); it is placed with :func:`strainwave.kinematics.motion.tooth_to_cs`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..analysis.backlash import CircularSplineProfile
+from ..conventions import FloatArray, rotate
+from ..design import fs_flanks
+from ..kinematics.motion import tooth_to_cs
+from ..kinematics.neutral_curve import NeutralCurve
+from ..params import GearGeometry
+
+__all__ = ["EdgeSpec", "SamplingParams", "polar", "tooth_material_angles", "cs_loop",
+           "cs_outer_loop", "fs_loop", "bore_loop", "loop_points", "loop_area",
+           "ruled_profile_points", "nearest_teeth"]
+
+
+@dataclass(frozen=True)
+class EdgeSpec:
+    """One edge of a section loop.
+
+    kind : 'spline' (B-spline through ``points``), 'periodic' (closed B-spline), 'arc'
+        (through the three rows start, middle, end) or 'line' (two rows).
+    points : (n, 2) float, mm, CS frame.
+    """
+
+    kind: str
+    points: FloatArray
+
+    @property
+    def start(self) -> FloatArray:
+        return self.points[0]
+
+    @property
+    def end(self) -> FloatArray:
+        return self.points[0] if self.kind == "periodic" else self.points[-1]
+
+
+@dataclass(frozen=True)
+class SamplingParams:
+    """Point counts of the section edges.
+
+    flank_points : int
+        Interpolation points per involute flank.  A cubic interpolant through 17 points of an
+        involute spanning 0.8 mm deviates < 1e-6 mm from it (checked in tests/test_cad.py).
+    root_points : int
+        Points of an FS root between two teeth (the deformed root is not a circle).
+    bore_points : int
+        Points of the closed FS bore B-spline.
+    """
+
+    flank_points: int = 17
+    root_points: int = 9
+    bore_points: int = 401
+
+
+DEFAULT_SAMPLING = SamplingParams()
+
+
+def polar(radius: FloatArray, angle: FloatArray) -> FloatArray:
+    """Points ``(n, 2)`` at ``radius`` (mm) and angle (rad, from +y towards +x)."""
+    radius, angle = np.broadcast_arrays(np.asarray(radius, float), np.asarray(angle, float))
+    return np.stack([radius * np.sin(angle), radius * np.cos(angle)], axis=-1)
+
+
+def tooth_material_angles(z1: int, z2: int, phi_h: float, teeth: Sequence[int]) -> FloatArray:
+    """Material angles ``phi_i = -(z2/z1) phi_H + 2 pi i / z1`` (rad) of FS teeth ``i``."""
+    return -(z2 / z1) * phi_h + 2 * math.pi * np.asarray(teeth, dtype=float) / z1
+
+
+def nearest_teeth(count: int, centre_angle: float, pitch_count: int) -> list[int]:
+    """``count`` consecutive tooth / space indices centred on the CS angle ``centre_angle``."""
+    c = int(round(centre_angle * pitch_count / (2 * math.pi)))
+    lo = c - (count - 1) // 2
+    return list(range(lo, lo + count))
+
+
+def _flank_radii(profile: CircularSplineProfile, n: int) -> FloatArray:
+    return np.linspace(profile.tip_radius, profile.root_radius, n)
+
+
+def cs_loop(profile: CircularSplineProfile, z2: int, spaces: Sequence[int] | None = None,
+            outer_radius: float | None = None,
+            sampling: SamplingParams = DEFAULT_SAMPLING) -> list[EdgeSpec]:
+    """The CS tooth-ring loop of one section.
+
+    Per space j (axis at ``a_j = 2 pi j / z2``): left flank tip -> root, root arc, right flank
+    root -> tip, tip arc to the next space: 4 edges per tooth (CAD-NOTES).  ``spaces=None``: all
+    z2 spaces (a closed ring; the blank's outer circle is a separate loop).  A list of
+    consecutive spaces gives a closed *sector* loop: the tip arcs are cut at the middle of the
+    CS teeth around it and closed by radial lines and an arc at ``outer_radius``.
+    """
+    full = spaces is None
+    idx = list(range(z2)) if full else list(spaces)
+    R = _flank_radii(profile, sampling.flank_points)
+    eta_r = profile.half_angle(R, 1)
+    eta_l = profile.half_angle(R, -1)
+    ra, rf = profile.tip_radius, profile.root_radius
+    pitch = 2 * math.pi / z2
+    edges: list[EdgeSpec] = []
+    if not full:
+        a0 = idx[0] * pitch - pitch / 2
+        edges.append(EdgeSpec("arc", polar(ra, [a0, (a0 + idx[0] * pitch - eta_l[0]) / 2,
+                                                idx[0] * pitch - eta_l[0]])))
+    for n, j in enumerate(idx):
+        a = j * pitch
+        left = polar(R, a - eta_l)
+        right = polar(R[::-1], a + eta_r[::-1])
+        edges.append(EdgeSpec("spline", left))
+        edges.append(EdgeSpec("arc", polar(rf, [a - eta_l[-1], a + (eta_r[-1] - eta_l[-1]) / 2,
+                                                a + eta_r[-1]])))
+        edges.append(EdgeSpec("spline", right))
+        t0 = a + eta_r[0]
+        if full or n < len(idx) - 1:
+            t1 = a + pitch - eta_l[0]
+        else:
+            t1 = a + pitch / 2
+        edges.append(EdgeSpec("arc", polar(ra, [t0, (t0 + t1) / 2, t1])))
+    if not full:
+        if outer_radius is None:
+            raise ValueError("a sector loop needs outer_radius")
+        a0 = idx[0] * pitch - pitch / 2
+        a1 = idx[-1] * pitch + pitch / 2
+        edges.append(EdgeSpec("line", polar([ra, outer_radius], [a1, a1])))
+        edges.append(EdgeSpec("arc", polar(outer_radius, [a1, (a0 + a1) / 2, a0])))
+        edges.append(EdgeSpec("line", polar([outer_radius, ra], [a0, a0])))
+    return edges
+
+
+def cs_outer_loop(outer_radius: float) -> list[EdgeSpec]:
+    """The blank's outer circle as two arcs (mm)."""
+    return [EdgeSpec("arc", polar(outer_radius, [0.0, math.pi / 2, math.pi])),
+            EdgeSpec("arc", polar(outer_radius, [math.pi, 1.5 * math.pi, 2 * math.pi]))]
+
+
+def _wg_to_cs(points: FloatArray, phi_h: float) -> FloatArray:
+    x, y = rotate(points[..., 0], points[..., 1], phi_h)
+    return np.stack([x, y], axis=-1)
+
+
+def _offset_curve(curve: NeutralCurve, phi: FloatArray, offset: float, phi_h: float) -> FloatArray:
+    """Points ``P(phi) + offset N(phi)`` of the deformed neutral curve, in the CS frame."""
+    fr = curve.frame(np.asarray(phi, dtype=float))
+    nu = fr.normal_angle
+    pts = fr.point + offset * np.stack([np.sin(nu), np.cos(nu)], axis=-1)
+    return _wg_to_cs(pts, phi_h)
+
+
+def fs_loop(geom: GearGeometry, curve: NeutralCurve, phi_h: float,
+            teeth: Sequence[int] | None = None,
+            sampling: SamplingParams = DEFAULT_SAMPLING) -> list[EdgeSpec]:
+    """The deformed FS tooth-ring loop of one section (CS frame, WG at ``phi_h`` rad).
+
+    Per tooth: left flank root -> tip, tip arc (radius ra1 about the FS centre of the tooth
+    frame), right flank tip -> root, root to the next tooth.  The root follows the neutral curve
+    offset outward by ``rf1 - r_m``, blended linearly so that it meets the flank feet exactly.
+    ``teeth=None``: all z1 teeth (a closed ring; the bore is :func:`bore_loop`).  A list of
+    consecutive teeth gives a closed sector loop: half roots at both ends, lines along the
+    normal down to the bore and the bore between them.
+    """
+    full = teeth is None
+    idx = list(range(geom.z1)) if full else list(teeth)
+    fl = fs_flanks(geom, geom.rf1)
+    t = np.linspace(fl[1].t_min, fl[1].t_max, sampling.flank_points)
+    phis = tooth_material_angles(geom.z1, geom.z2, phi_h, idx)
+    frame = curve.frame(phis)
+    fr_type = type(frame)
+    phi_arr = np.full(len(idx), phi_h)
+    left_s1 = fl[-1].points(t)          # root -> tip
+    right_s1 = fl[1].points(t[::-1])    # tip -> root
+    tip_s1 = np.array([left_s1[-1], [0.0, geom.ra1 - geom.neutral_radius], right_s1[0]])
+    left = tooth_to_cs(frame, phi_arr, left_s1)
+    right = tooth_to_cs(frame, phi_arr, right_s1)
+    tip = tooth_to_cs(frame, phi_arr, tip_s1)
+    a_root = float(fl[1].polar(fl[1].t_min)[1])   # foot angle from the tooth axis
+    h_root = geom.rf1 - geom.neutral_radius
+    pitch = 2 * math.pi / geom.z1
+    s = np.linspace(0.0, 1.0, sampling.root_points)
+
+    def root(p_start: FloatArray, p_end: FloatArray, f0: float, f1: float) -> EdgeSpec:
+        pts = _offset_curve(curve, f0 + s * (f1 - f0), h_root, phi_h)
+        pts = pts + (1 - s)[:, None] * (p_start - pts[0]) + s[:, None] * (p_end - pts[-1])
+        return EdgeSpec("spline", pts)
+
+    edges: list[EdgeSpec] = []
+    if not full:
+        f0 = phis[0] - pitch / 2
+        p0 = _offset_curve(curve, [f0], h_root, phi_h)[0]
+        edges.append(root(p0, left[0, 0], f0, phis[0] - a_root))
+    for n in range(len(idx)):
+        edges.append(EdgeSpec("spline", left[n]))
+        edges.append(EdgeSpec("arc", tip[n]))
+        edges.append(EdgeSpec("spline", right[n]))
+        if full or n < len(idx) - 1:
+            nxt = (n + 1) % len(idx)
+            if full and nxt == 0:
+                start_next = left[0, 0]
+            else:
+                start_next = left[nxt, 0]
+            edges.append(root(right[n, -1], start_next, phis[n] + a_root,
+                              phis[n] + pitch - a_root))
+        else:
+            f1 = phis[n] + pitch / 2
+            p1 = _offset_curve(curve, [f1], h_root, phi_h)[0]
+            edges.append(root(right[n, -1], p1, phis[n] + a_root, f1))
+    if not full:
+        f0, f1 = phis[0] - pitch / 2, phis[-1] + pitch / 2
+        top1 = _offset_curve(curve, [f1], h_root, phi_h)[0]
+        bot1 = _offset_curve(curve, [f1], -h_root, phi_h)[0]
+        top0 = _offset_curve(curve, [f0], h_root, phi_h)[0]
+        bot0 = _offset_curve(curve, [f0], -h_root, phi_h)[0]
+        edges.append(EdgeSpec("line", np.array([top1, bot1])))
+        nb = max(5, int(sampling.bore_points * (f1 - f0) / (2 * math.pi)) | 1)
+        edges.append(EdgeSpec("spline", _offset_curve(curve, np.linspace(f1, f0, nb),
+                                                      -h_root, phi_h)))
+        edges.append(EdgeSpec("line", np.array([bot0, top0])))
+    del fr_type
+    return edges
+
+
+def bore_loop(geom: GearGeometry, curve: NeutralCurve, phi_h: float,
+              sampling: SamplingParams = DEFAULT_SAMPLING) -> list[EdgeSpec]:
+    """The FS bore (inner rim wall) of one section: the deformed neutral curve offset inward by
+    ``rf1 - r_m``, so the neutral curve is the middle of the rim (a closed periodic B-spline)."""
+    n = sampling.bore_points
+    phi = np.linspace(0.0, 2 * math.pi, n, endpoint=False)
+    return [EdgeSpec("periodic", _offset_curve(curve, phi, -(geom.rf1 - geom.neutral_radius),
+                                               phi_h))]
+
+
+def _sample_edge(e: EdgeSpec, per_edge: int) -> FloatArray:
+    p = e.points
+    if e.kind == "line":
+        s = np.linspace(0.0, 1.0, per_edge)[:, None]
+        return p[0] + s * (p[1] - p[0])
+    if e.kind == "arc":
+        centre, r = _circle(p)
+        a0 = np.arctan2(*(p[0] - centre))
+        am = np.arctan2(*(p[1] - centre))
+        a1 = np.arctan2(*(p[2] - centre))
+        d1 = (am - a0 + math.pi) % (2 * math.pi) - math.pi
+        d2 = (a1 - am + math.pi) % (2 * math.pi) - math.pi
+        a = a0 + np.linspace(0.0, d1 + d2, per_edge)
+        return centre + polar(r, a)
+    if e.kind == "periodic":
+        from scipy.interpolate import CubicSpline
+        pts = np.vstack([p, p[:1]])
+        u = np.linspace(0.0, 1.0, len(pts))
+        cs = CubicSpline(u, pts, bc_type="periodic")
+        return cs(np.linspace(0.0, 1.0, per_edge * 8))
+    from scipy.interpolate import CubicSpline
+    u = np.linspace(0.0, 1.0, len(p))
+    return CubicSpline(u, p, bc_type="not-a-knot")(np.linspace(0.0, 1.0, per_edge))
+
+
+def _circle(p: FloatArray) -> tuple[FloatArray, float]:
+    (x1, y1), (x2, y2), (x3, y3) = p
+    d = 2 * (x1 * (y2 - y3) + x2 * (y3 - y1) + x3 * (y1 - y2))
+    ux = ((x1 ** 2 + y1 ** 2) * (y2 - y3) + (x2 ** 2 + y2 ** 2) * (y3 - y1)
+          + (x3 ** 2 + y3 ** 2) * (y1 - y2)) / d
+    uy = ((x1 ** 2 + y1 ** 2) * (x3 - x2) + (x2 ** 2 + y2 ** 2) * (x1 - x3)
+          + (x3 ** 2 + y3 ** 2) * (x2 - x1)) / d
+    c = np.array([ux, uy])
+    return c, float(np.hypot(*(p[0] - c)))
+
+
+def loop_points(edges: Sequence[EdgeSpec], per_edge: int = 64) -> FloatArray:
+    """Dense polygon ``(n, 2)`` of a loop (each edge sampled independently of OCC)."""
+    return np.vstack([_sample_edge(e, per_edge)[:-1] if e.kind != "periodic"
+                      else _sample_edge(e, per_edge) for e in edges])
+
+
+def loop_area(edges: Sequence[EdgeSpec], per_edge: int = 64) -> float:
+    """Unsigned shoelace area (mm^2) of the polygon of a loop."""
+    p = loop_points(edges, per_edge)
+    x, y = p[:, 0], p[:, 1]
+    return float(abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))) / 2)
+
+
+def ruled_profile_points(first: CircularSplineProfile, last: CircularSplineProfile,
+                         fraction: float, side: int, n: int = 401) -> FloatArray:
+    """The ruled CS flank of space 0 at ``fraction`` of the way from the first to the last
+    section (0 = section 1, 1 = section N): the linear interpolation of the points of equal
+    parameter (equal share of the tip -> root span) of the two end-section flanks, ``(n, 2)``.
+    This is exactly the transverse section of the ruled loft of two B-splines with one knot
+    vector."""
+    out = []
+    for prof in (first, last):
+        R = np.linspace(prof.tip_radius, prof.root_radius, n)
+        out.append(polar(R, side * prof.half_angle(R, side)))
+    return (1 - fraction) * out[0] + fraction * out[1]

@@ -1,0 +1,207 @@
+"""The solids: spatial / ruled / planar circular spline, deformed flexspline, wave generator.
+
+Construction (CAD-NOTES): per section one closed loop of 4 edges per tooth with the same point
+counts in every section; ThruSections of the loops as a *shell*; the blank's outer cylinder (CS)
+or the bore loft (FS) and two planar end caps are added and everything is sewn into one solid.
+No boolean is used.  Axial coordinate ``z = l`` (distance from the diaphragm, mm): section k
+lies in ``z = l_k``; the teeth occupy ``L - b <= z <= L``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from enum import Enum
+
+import numpy as np
+
+from ..analysis.backlash import CircularSplineProfile
+from ..design import DesignResult
+from ..kinematics.neutral_curve import NeutralCurve
+from . import CadError, occ
+from .profiles import (
+    DEFAULT_SAMPLING,
+    EdgeSpec,
+    SamplingParams,
+    bore_loop,
+    cs_loop,
+    cs_outer_loop,
+    fs_loop,
+    loop_area,
+    nearest_teeth,
+)
+
+__all__ = ["CircularSplineModel", "Part", "default_outer_radius", "build_circular_spline",
+           "build_flexspline", "build_wave_generator", "meshing_teeth", "Progress"]
+
+Progress = Callable[[int, int, str], None]
+
+#: Default radial thickness of the CS blank below the tooth root, in modules.
+BLANK_THICKNESS_MODULES = 3.0
+
+
+class CircularSplineModel(str, Enum):
+    """Which CS tooth surface to build."""
+
+    SPATIAL = "spatial"  # the fitted profiles of all N sections, smooth loft
+    RULED = "ruled"      # the section-1 and section-N profiles joined by straight lines
+    PLANAR = "planar"    # the planar reference profile along the whole face width
+
+
+@dataclass
+class Part:
+    """A built solid with the data of its independent volume estimate.
+
+    shape : the OCC solid.  name : part name.  z : (k,) section planes (mm), increasing.
+    areas : (k,) polygon areas of the sections (mm^2), for :func:`checks.volume_estimate`.
+    ruled : True if the faces are straight between the sections (area linear in z is not
+    implied, the estimate then uses the mid-plane area too).
+    """
+
+    name: str
+    shape: object
+    z: np.ndarray
+    areas: np.ndarray
+    ruled: bool
+    mid_area: float | None = None
+    meta: dict = field(default_factory=dict)
+
+
+def default_outer_radius(result: DesignResult) -> float:
+    """Default CS blank outer radius: the largest root radius + 3 modules (mm)."""
+    rf = max(s.profile.root_radius for s in result.sections)
+    return rf + BLANK_THICKNESS_MODULES * result.geometry.module
+
+
+def meshing_teeth(result: DesignResult, count: int, phi_h: float, z: int) -> list[int]:
+    """``count`` consecutive tooth (or space) indices centred on the meshing zone: the WG major
+    axis at ``phi_h`` (the meshing zones of both flanks are symmetric about it)."""
+    if not 1 <= count <= z:
+        raise CadError(f"teeth must be in [1, {z}], got {count}")
+    return nearest_teeth(count, phi_h, z)
+
+
+def _faces_from_loops(loops: Sequence[list[EdgeSpec]], zs: Sequence[float], ruled: bool,
+                      inner: Sequence[list[EdgeSpec]] | None, inner_ruled: bool,
+                      inner_is_hole_of: str) -> object:
+    """Loft ``loops`` (and the optional second loop family), add caps, sew."""
+    wires = [occ.wire(lp, z) for lp, z in zip(loops, zs, strict=True)]
+    shapes = [occ.loft_shell(wires, ruled)]
+    if inner is not None:
+        iw = [occ.wire(lp, z) for lp, z in zip(inner, zs, strict=True)]
+        if inner_ruled:
+            iw = [iw[0], iw[-1]]
+        shapes.append(occ.loft_shell(iw, inner_ruled))
+        for k in (0, -1):
+            if inner_is_hole_of == "inner":   # CS: outer circle is the outer wire
+                shapes.append(occ.planar_face(iw[k], wires[k]))
+            else:                              # FS: tooth ring outside, bore is the hole
+                shapes.append(occ.planar_face(wires[k], iw[k]))
+    else:
+        for k in (0, -1):
+            shapes.append(occ.planar_face(wires[k]))
+    return occ.sew_solid(shapes)
+
+
+def _cs_profiles(result: DesignResult, model: CircularSplineModel
+                 ) -> tuple[list[CircularSplineProfile], list[float], bool]:
+    secs = result.sections[::-1]  # increasing z: section N first
+    if model is CircularSplineModel.SPATIAL:
+        return [s.profile for s in secs], [s.axial_position for s in secs], False
+    if model is CircularSplineModel.RULED:
+        return ([secs[0].profile, secs[-1].profile],
+                [secs[0].axial_position, secs[-1].axial_position], True)
+    p = result.planar.profile
+    return [p, p], [secs[0].axial_position, secs[-1].axial_position], True
+
+
+def build_circular_spline(result: DesignResult, model: CircularSplineModel | str = "spatial",
+                          *, teeth: int | None = None, outer_radius: float | None = None,
+                          wg_angle: float = 0.0, sampling: SamplingParams = DEFAULT_SAMPLING
+                          ) -> Part:
+    """The circular spline solid.
+
+    Parameters
+    ----------
+    result : the design.
+    model : :class:`CircularSplineModel` (spatial, ruled or planar).
+    teeth : None for all z2 spaces, or K spaces centred on the WG major axis at ``wg_angle``.
+    outer_radius : blank outer radius (mm); default :func:`default_outer_radius`.
+    wg_angle : rad, only used to place the ``teeth`` sector.
+    """
+    model = CircularSplineModel(model)
+    geom = result.geometry
+    ro = outer_radius if outer_radius is not None else default_outer_radius(result)
+    if ro <= max(s.profile.root_radius for s in result.sections):
+        raise CadError(f"CS outer radius {ro:.4f} mm must exceed the root radius")
+    profiles, zs, ruled = _cs_profiles(result, model)
+    spaces = None if teeth is None else meshing_teeth(result, teeth, wg_angle, geom.z2)
+    loops = [cs_loop(p, geom.z2, spaces, ro, sampling) for p in profiles]
+    if spaces is None:
+        outer = [cs_outer_loop(ro) for _ in zs]
+        shape = _faces_from_loops(loops, zs, ruled, outer, True, "inner")
+        areas = np.array([math.pi * ro ** 2 - loop_area(lp) for lp in loops])
+    else:
+        shape = _faces_from_loops(loops, zs, ruled, None, True, "")
+        areas = np.array([loop_area(lp) for lp in loops])
+    mid = None
+    if ruled:
+        # the ruled section at mid-face is the mean of the end loops (point by point)
+        mid_loops = [EdgeSpec(a.kind, 0.5 * (a.points + b.points))
+                     for a, b in zip(loops[0], loops[-1], strict=True)]
+        mid = (math.pi * ro ** 2 - loop_area(mid_loops)) if spaces is None else loop_area(mid_loops)
+    return Part(f"circular_spline_{model.value}", shape, np.asarray(zs), areas, ruled, mid,
+                {"outer_radius": ro, "spaces": spaces})
+
+
+def _section_curves(result: DesignResult) -> tuple[list[NeutralCurve], list[float]]:
+    idx = range(len(result.sections) - 1, -1, -1)
+    return ([result.curves[k] for k in idx], [result.sections[k].axial_position for k in idx])
+
+
+def build_flexspline(result: DesignResult, *, wg_angle: float = 0.0, teeth: int | None = None,
+                     extra_rotation: float = 0.0, sampling: SamplingParams = DEFAULT_SAMPLING
+                     ) -> Part:
+    """The deformed flexspline tooth ring at WG angle ``wg_angle`` (rad).
+
+    Every tooth is placed in every section by the kinematics of its section's neutral curve
+    (:func:`strainwave.kinematics.motion.tooth_to_cs`); the rim runs down to the bore, which is
+    the deformed neutral curve offset inward by ``rf1 - r_m`` (the neutral curve is the middle of
+    the rim).  ``extra_rotation`` (rad) turns the finished FS about the axis (interference
+    tests).  ``teeth``: K teeth centred on the major axis instead of all z1.
+    """
+    geom = result.geometry
+    curves, zs = _section_curves(result)
+    tooth_idx = None
+    if teeth is not None:
+        # tooth i sits in space i: centre the FS teeth on the same indices as the CS spaces
+        tooth_idx = meshing_teeth(result, teeth, wg_angle, geom.z2)
+    loops = [fs_loop(geom, c, wg_angle, tooth_idx, sampling) for c in curves]
+    if tooth_idx is None:
+        bores = [bore_loop(geom, c, wg_angle, sampling) for c in curves]
+        shape = _faces_from_loops(loops, zs, False, bores, False, "outer")
+        areas = np.array([loop_area(lp) - loop_area(b) for lp, b in zip(loops, bores,
+                                                                          strict=True)])
+    else:
+        shape = _faces_from_loops(loops, zs, False, None, False, "")
+        areas = np.array([loop_area(lp) for lp in loops])
+    if extra_rotation:
+        shape = occ.rotate_z(shape, extra_rotation)
+    return Part("flexspline", shape, np.asarray(zs), areas, False, None,
+                {"teeth": tooth_idx, "wg_angle": wg_angle, "extra_rotation": extra_rotation})
+
+
+def build_wave_generator(result: DesignResult, *, wg_angle: float = 0.0,
+                         sampling: SamplingParams = DEFAULT_SAMPLING) -> Part:
+    """The wave generator as a cam whose surface is the deformed FS bore in every section
+    (the bearing between cam and FS is not modelled; the shape follows the configured
+    ``wave_generator.shape`` through the neutral curves, so a four-roller generator appears as
+    the envelope its rollers impose on the bore)."""
+    geom = result.geometry
+    curves, zs = _section_curves(result)
+    loops = [bore_loop(geom, c, wg_angle, sampling) for c in curves]
+    shape = _faces_from_loops(loops, zs, False, None, False, "")
+    areas = np.array([loop_area(lp) for lp in loops])
+    return Part("wave_generator", shape, np.asarray(zs), areas, False, None,
+                {"wg_angle": wg_angle})

@@ -1,0 +1,116 @@
+"""``manifest.json``: every file of a results directory with its size and SHA-256.
+
+The manifest also records the strainwave version and the input that produced the directory.
+``created`` (UTC, ISO 8601) is the only field that differs between two runs on the same input;
+set ``SOURCE_DATE_EPOCH`` (seconds since 1970, the reproducible-builds convention) to fix it.
+Layout: ``docs/formats.md``.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import hashlib
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+__all__ = ["MANIFEST_NAME", "FORMAT_VERSION", "sha256_file", "strainwave_version",
+           "build_manifest", "write_manifest", "verify_manifest"]
+
+MANIFEST_NAME = "manifest.json"
+FORMAT_VERSION = 1
+
+
+def sha256_file(path: Path) -> str:
+    """Hex SHA-256 of a file's bytes."""
+    h = hashlib.sha256()
+    with path.open("rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def strainwave_version() -> str:
+    """The installed strainwave version (``strainwave.__version__``, else the package metadata)."""
+    try:
+        import strainwave
+
+        v = getattr(strainwave, "__version__", None)
+        if v:
+            return str(v)
+    except ImportError:  # pragma: no cover
+        pass
+    try:
+        from importlib.metadata import version
+
+        return version("strainwave")
+    except Exception:  # noqa: BLE001 - not installed (running from a source tree)
+        return "unknown"
+
+
+def _timestamp() -> str:
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    now = (_dt.datetime.fromtimestamp(int(epoch), tz=_dt.UTC) if epoch
+           else _dt.datetime.now(tz=_dt.UTC))
+    return now.replace(microsecond=0).isoformat().replace("+00:00", "Z")
+
+
+def build_manifest(out_dir: Path, *, input_text: str, input_name: str | None = None,
+                   extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The manifest of every regular file under ``out_dir`` except the manifest itself.
+
+    Paths are relative, with ``/`` separators, sorted.
+    """
+    files = []
+    for p in sorted(out_dir.rglob("*"), key=lambda q: q.relative_to(out_dir).as_posix()):
+        rel = p.relative_to(out_dir).as_posix()
+        if not p.is_file() or rel == MANIFEST_NAME:
+            continue
+        files.append({"path": rel, "size": p.stat().st_size, "sha256": sha256_file(p)})
+    data: dict[str, Any] = {
+        "format": "strainwave-manifest",
+        "format_version": FORMAT_VERSION,
+        "strainwave_version": strainwave_version(),
+        "created": _timestamp(),
+        "input": {
+            "name": input_name,
+            "sha256": hashlib.sha256(input_text.encode("utf-8")).hexdigest(),
+            "text": input_text,
+        },
+        "files": files,
+    }
+    if extra:
+        data.update(extra)
+    return data
+
+
+def write_manifest(out_dir: Path, *, input_text: str, input_name: str | None = None,
+                   extra: dict[str, Any] | None = None) -> Path:
+    """Write ``out_dir/manifest.json`` (call it last: it lists the files present)."""
+    data = build_manifest(out_dir, input_text=input_text, input_name=input_name, extra=extra)
+    path = out_dir / MANIFEST_NAME
+    path.write_text(json.dumps(data, indent=2, sort_keys=True, ensure_ascii=False) + "\n",
+                    encoding="utf-8")
+    return path
+
+
+def verify_manifest(out_dir: Path) -> list[str]:
+    """Differences between ``manifest.json`` and the files present (empty list: they agree)."""
+    data = json.loads((out_dir / MANIFEST_NAME).read_text(encoding="utf-8"))
+    problems = []
+    listed = {f["path"]: f for f in data["files"]}
+    present = {p.relative_to(out_dir).as_posix() for p in out_dir.rglob("*") if p.is_file()}
+    present.discard(MANIFEST_NAME)
+    for rel in sorted(present - set(listed)):
+        problems.append(f"{rel}: present but not in the manifest")
+    for rel, f in sorted(listed.items()):
+        p = out_dir / rel
+        if not p.is_file():
+            problems.append(f"{rel}: in the manifest but missing")
+            continue
+        if p.stat().st_size != f["size"]:
+            problems.append(f"{rel}: size {p.stat().st_size} != {f['size']}")
+        elif sha256_file(p) != f["sha256"]:
+            problems.append(f"{rel}: SHA-256 differs")
+    return problems
