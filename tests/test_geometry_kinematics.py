@@ -138,7 +138,6 @@ def test_exact_kinematics_is_inextensible():
     c = ExactCurve(Cos2Shape(), 0.5, 50.375)
     phi = np.linspace(-math.pi, math.pi, 2001)
     speed = np.hypot(*c.frame(phi).d_point.T)
-    # arc length proportional to the material angle: constant speed
-    assert np.ptp(speed) / speed.mean() < 1e-9
-    assert abs(c.stretch) < 2 * (0.5 / 50.375) ** 2
-    assert c.length_error() == pytest.approx(c.stretch, abs=1e-9)
+    # arc length = r_m * material angle: constant speed r_m
+    assert np.max(np.abs(speed / 50.375 - 1)) < 1e-9
+    assert 0 < c.stretch < 2 * (0.5 / 50.375) ** 2

@@ -103,9 +103,10 @@ class ExactCurve(NeutralCurve):
     """Exact inextensible kinematics: the curve is ``rho(psi) = r_m + w0 f(psi)`` in polar form
     and the material angle follows the arc length, ``r_m phi = int_0^psi sqrt(rho^2 + rho'^2)``.
 
-    The arc length is rescaled so that one turn of the curve maps onto one turn of material
-    (``phi(2 pi) = 2 pi``); the relative length excess is ``stretch`` (about (w0/r_m)^2, i.e. the
-    inextensibility error of the shape itself).  The normal is that of the curve itself.
+    The material angle is the arc length over r_m exactly (THEORY 2.1).  The shape itself is not
+    exactly inextensible: its length exceeds 2 pi r_m by the relative ``stretch`` (about
+    (w0/r_m)^2 = 1e-4 for the seed), which is reported as its inextensibility error; over the
+    meshing zone (|phi| < 15 deg) it shifts a tooth by < 0.1 um.  The normal is that of the curve.
     """
 
     def __init__(self, shape: ShapeFunction, w0: float, neutral_radius: float,
@@ -120,7 +121,8 @@ class ExactCurve(NeutralCurve):
         self._arc = spl.antiderivative()
         total = float(self._arc(2 * math.pi))
         self.stretch = total / (2 * math.pi * neutral_radius) - 1.0
-        self._scale = 2 * math.pi / total
+        self._scale = 1.0 / neutral_radius
+        self._turn = total * self._scale  # material angle of one turn of the curve
         phi = self._scale * np.asarray(self._arc(psi))
         self._inverse = CubicSpline(phi, psi)
 
@@ -132,13 +134,13 @@ class ExactCurve(NeutralCurve):
     def _phi_of_psi(self, psi: FloatArray) -> FloatArray:
         k = np.floor(psi / (2 * math.pi))
         r = psi - 2 * math.pi * k
-        return 2 * math.pi * k + self._scale * np.asarray(self._arc(r))
+        return self._turn * k + self._scale * np.asarray(self._arc(r))
 
     def psi_of_phi(self, phi: FloatArray) -> FloatArray:
         """Polar angle of the material point phi (inverse of the arc-length map)."""
         phi = np.asarray(phi, dtype=float)
-        k = np.floor(phi / (2 * math.pi))
-        r = phi - 2 * math.pi * k
+        k = np.floor(phi / self._turn)
+        r = phi - self._turn * k
         psi = np.asarray(self._inverse(r)) + 2 * math.pi * k
         for _ in range(self._polish):
             res = self._phi_of_psi(psi) - phi

@@ -1,0 +1,132 @@
+"""Shared style, colour scale and deterministic saving of the strainwave figures.
+
+Figures are built on :class:`matplotlib.figure.Figure` directly (never ``pyplot``), so no GUI
+backend and no global figure state are involved; PNGs are rendered by Agg.  Saving goes through
+:func:`save_figure`, which fixes everything that would otherwise change between runs (SVG ids,
+dates, software tags), so the same design gives byte-identical SVG and PNG files.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, TypeVar
+
+import matplotlib as mpl
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.colors import ListedColormap, SymLogNorm
+from matplotlib.figure import Figure
+
+__all__ = ["RC", "COLORS", "styled", "save_figure", "new_axes", "backlash_cmap", "backlash_norm",
+           "phi_deg", "section_label"]
+
+RC = {
+    "svg.hashsalt": "strainwave",  # fixed ids in the SVG instead of random uuids
+    "svg.fonttype": "path",  # text as paths: no font needed in the viewer, same bytes everywhere
+    "font.size": 8.5,
+    "axes.titlesize": 9,
+    "axes.labelsize": 8.5,
+    "legend.fontsize": 7.5,
+    "xtick.labelsize": 7.5,
+    "ytick.labelsize": 7.5,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "grid.linewidth": 0.5,
+    "figure.dpi": 100,
+    "savefig.dpi": 150,
+    "path.simplify": True,
+    "axes.formatter.useoffset": False,
+}
+
+COLORS = {
+    "spatial": "#1f77b4",
+    "planar": "#d62728",
+    "mesh": "#f0a000",
+    "interference": "#7f0000",
+    "cs": "#b8b8b8",
+    "fs": "#9ecae1",
+    "fs_edge": "#08519c",
+}
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def styled(func: F) -> F:
+    """Run a plotting function inside ``rc_context(RC)`` (tick sizes etc. are read at creation)."""
+
+    @functools.wraps(func)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        with mpl.rc_context(RC):
+            return func(*args, **kwargs)
+
+    return wrapper  # type: ignore[return-value]
+
+
+SVG_METADATA = {"Date": None, "Creator": "strainwave"}
+PNG_METADATA = {"Software": None}
+
+
+def save_figure(fig: Figure, base: Path) -> list[Path]:
+    """Write ``base.svg`` and ``base.png`` deterministically; return both paths."""
+    base.parent.mkdir(parents=True, exist_ok=True)
+    out = []
+    with mpl.rc_context(RC):
+        svg = base.with_suffix(".svg")
+        fig.savefig(svg, format="svg", metadata=SVG_METADATA)
+        png = base.with_suffix(".png")
+        fig.savefig(png, format="png", metadata=PNG_METADATA)
+        out += [svg, png]
+    return out
+
+
+def new_axes(ax: Axes | None, figsize: tuple[float, float] = (6.4, 4.0)) -> Axes:
+    """``ax`` itself, or the single axes of a new (pyplot-free) figure."""
+    if ax is not None:
+        return ax
+    with mpl.rc_context(RC):
+        fig = Figure(figsize=figsize, layout="constrained")
+        return fig.add_subplot()
+
+
+def backlash_cmap() -> ListedColormap:
+    """Diverging map for the signed backlash: reds (interference, j < 0) | blues (gap, j > 0).
+
+    Neither end is white, so a blank (white) cell always means *disengaged*.
+    """
+    reds = mpl.colormaps["Reds"](np.linspace(0.95, 0.3, 128))
+    blues = mpl.colormaps["Blues"](np.linspace(0.3, 0.95, 128))
+    cmap = ListedColormap(np.vstack([reds, blues]), name="strainwave_backlash")
+    cmap.set_bad((1.0, 1.0, 1.0, 0.0))
+    return cmap
+
+
+def backlash_norm(result) -> SymLogNorm:  # type: ignore[no-untyped-def]
+    """One symmetric log scale (um) for every backlash colour plot of a design.
+
+    Linear inside +-threshold, logarithmic outside, limits the next power of ten above the
+    largest finite |j| of both designs, so all sections and both designs share one scale.
+    """
+    thr_um = result.params.analysis.backlash_threshold * 1e3
+    big = thr_um * 10
+    for s in result.sections:
+        for fl in (s.flanks, s.planar_flanks):
+            for side in (1, -1):
+                j = fl[side].backlash
+                f = np.isfinite(j)
+                if f.any():
+                    big = max(big, float(np.max(np.abs(j[f]))) * 1e3)
+    vmax = 10 ** math.ceil(math.log10(big))
+    return SymLogNorm(linthresh=thr_um, linscale=0.5, vmin=-vmax, vmax=vmax, base=10)
+
+
+def phi_deg(result) -> np.ndarray:  # type: ignore[no-untyped-def]
+    """The material angles of a design in degrees."""
+    return np.degrees(result.phi)
+
+
+def section_label(section) -> str:  # type: ignore[no-untyped-def]
+    """``S3  l = 77.92 mm``."""
+    return f"S{section.index}  l = {section.axial_position:.2f} mm"
