@@ -169,8 +169,8 @@ def bbox(shape: TopoDS_Shape) -> np.ndarray:
     """Tight bounding box ``(2, 3)`` (min row, max row), mm."""
     box = Bnd_Box()
     BRepBndLib.AddOptimal_s(shape, box, False, False)
-    xmin, ymin, zmin, xmax, ymax, zmax = box.Get()
-    return np.array([[xmin, ymin, zmin], [xmax, ymax, zmax]])
+    lo, hi = box.CornerMin(), box.CornerMax()
+    return np.array([[lo.X(), lo.Y(), lo.Z()], [hi.X(), hi.Y(), hi.Z()]])
 
 
 def is_valid(shape: TopoDS_Shape) -> bool:
@@ -303,9 +303,7 @@ def section_edges(shape: TopoDS_Shape, z: float) -> list[TopoDS_Shape]:
     out = []
     exp = TopExp_Explorer(sec.Shape(), TopAbs_EDGE)
     while exp.More():
-        out.append(exp.Current())
+        out.append(TopoDS.Edge(exp.Current()))
         exp.Next()
     return out
 
-
-_ = math  # keep the import list stable for type checkers

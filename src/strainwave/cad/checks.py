@@ -1,0 +1,325 @@
+"""Checks on the solids: validity, volume against an independent estimate, STEP round trip,
+FreeCAD import, FS-CS interference and clearance in transverse sections.
+
+All lengths in mm, volumes in mm^3, clearances in mm (reported in um by the callers).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import pathlib
+import shutil
+import subprocess
+import tempfile
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..analysis.backlash import backlash_curves
+from ..design import DesignResult, fs_flanks
+from ..kinematics.motion import tooth_to_cs, wg_angle
+from . import CadError, occ
+from .profiles import polar, ruled_profile_points, tooth_material_angles
+from .solids import Part
+
+__all__ = ["SolidCheck", "volume_estimate", "check_solid", "step_roundtrip", "freecad_volume",
+           "mesh_interference", "exact_interference", "SectionClearance", "section_clearance",
+           "core_backlash", "ruled_backlash_difference", "MESH_DEFLECTION"]
+
+#: Linear deflection of the interference meshes (mm).  Chords of a concave face can bulge
+#: into the gap by at most this much, which bounds a spurious overlap (see docs/cad.md).
+MESH_DEFLECTION = 2e-4
+
+
+@dataclass(frozen=True)
+class SolidCheck:
+    """Result of :func:`check_solid`: ``valid`` (BRepCheck), ``closed`` (every shell closed),
+    ``solids`` (count), ``volume`` (OCC, tolerance ``occ.VOLUME_TOLERANCE``), ``estimate``
+    (polygon areas integrated along z), ``relative_error`` = volume / estimate - 1."""
+
+    name: str
+    valid: bool
+    closed: bool
+    solids: int
+    faces: int
+    volume: float
+    estimate: float
+
+    @property
+    def relative_error(self) -> float:
+        return self.volume / self.estimate - 1.0
+
+    @property
+    def ok(self) -> bool:
+        return (self.valid and self.closed and self.solids == 1
+                and abs(self.relative_error) < 1e-3)
+
+
+def volume_estimate(part: Part) -> float:
+    """Independent volume estimate (mm^3): the polygon areas of the section loops (sampled in
+    numpy, not by OCC) integrated along z.  Ruled parts: the area is quadratic in z (points move
+    linearly), so Simpson's rule on the end and mid areas is exact.  Lofted parts: composite
+    Simpson over the sections (trapezoid for an odd number of intervals)."""
+    z, a = part.z, part.areas
+    if part.ruled:
+        mid = part.mid_area if part.mid_area is not None else 0.5 * (a[0] + a[-1])
+        return float((z[-1] - z[0]) * (a[0] + 4 * mid + a[-1]) / 6)
+    if len(z) % 2 == 1 and len(z) >= 3:
+        h = np.diff(z)
+        if np.allclose(h, h[0]):
+            return float(h[0] / 3 * (a[0] + a[-1] + 4 * a[1:-1:2].sum() + 2 * a[2:-1:2].sum()))
+    return float(np.trapezoid(a, z))
+
+
+def _closed(shape) -> bool:
+    from OCP.BRep import BRep_Tool
+    from OCP.TopAbs import TopAbs_SHELL
+    from OCP.TopExp import TopExp_Explorer
+
+    exp = TopExp_Explorer(shape, TopAbs_SHELL)
+    ok = False
+    while exp.More():
+        ok = True
+        if not BRep_Tool.IsClosed_s(exp.Current()):
+            return False
+        exp.Next()
+    return ok
+
+
+def check_solid(part: Part) -> SolidCheck:
+    """Validity, closedness, solid count and volume against :func:`volume_estimate`."""
+    s = part.shape
+    return SolidCheck(part.name, occ.is_valid(s), _closed(s), occ.count(s, "solid"),
+                      occ.count(s, "face"), occ.volume(s), volume_estimate(part))
+
+
+def step_roundtrip(shape, path: pathlib.Path) -> dict[str, float]:
+    """Re-import a written STEP file; volume and bounding-box differences to ``shape``."""
+    back = occ.read_step(path)
+    v0, v1 = occ.volume(shape), occ.volume(back)
+    return {"volume": v1, "volume_relative_error": v1 / v0 - 1.0,
+            "bbox_max_error": float(np.max(np.abs(occ.bbox(back) - occ.bbox(shape)))),
+            "solids": occ.count(back, "solid")}
+
+
+_FREECAD_SCRIPT = """
+import json, os
+import Part
+s = Part.Shape()
+s.read(os.environ["SW_STEP"])
+b = s.BoundBox
+json.dump({"volume": s.Volume, "valid": s.isValid(), "solids": len(s.Solids),
+           "bbox": [b.XMin, b.YMin, b.ZMin, b.XMax, b.YMax, b.ZMax]},
+          open(os.environ["SW_OUT"], "w"))
+"""
+
+
+def freecad_volume(path: pathlib.Path, timeout: float = 300.0) -> dict:
+    """Open a STEP file in headless FreeCAD (``freecadcmd``) and return its volume (mm^3),
+    validity, solid count and bounding box.  Raises CadError if freecadcmd is missing."""
+    exe = shutil.which("freecadcmd") or shutil.which("FreeCADCmd")
+    if exe is None:
+        raise CadError("freecadcmd not found: apt-get install freecad")
+    with tempfile.TemporaryDirectory() as d:
+        script = pathlib.Path(d) / "sw_check.py"
+        out = pathlib.Path(d) / "out.json"
+        script.write_text(_FREECAD_SCRIPT)
+        env = dict(os.environ, SW_STEP=str(path), SW_OUT=str(out), QT_QPA_PLATFORM="offscreen")
+        subprocess.run([exe, str(script)], env=env, capture_output=True, timeout=timeout,
+                       check=False)
+        if not out.exists():
+            raise CadError(f"FreeCAD could not read {path.name}")
+        return json.loads(out.read_text())
+
+
+def _manifold(shape, deflection: float, shift: np.ndarray):
+    import manifold3d
+    import trimesh
+
+    v, t = occ.mesh(shape, deflection)
+    tm = trimesh.Trimesh(v - shift, t, process=True)
+    tm.merge_vertices()
+    m = manifold3d.Manifold(manifold3d.Mesh64(np.ascontiguousarray(tm.vertices, dtype=np.float64),
+                                              np.ascontiguousarray(tm.faces, dtype=np.uint32)))
+    if m.status() != manifold3d.Error.NoError:
+        raise CadError(f"mesh of the solid is not a closed manifold ({m.status()})")
+    return m
+
+
+def mesh_interference(a, b, deflection: float = MESH_DEFLECTION) -> dict[str, float]:
+    """Interference volume a ∩ b (mm^3) by the mesh route (OCC mesh -> manifold3d).
+
+    Returns the intersection volume and the mesh volumes of both parts (their difference to the
+    exact volumes shows the tessellation error)."""
+    box = occ.bbox(a)
+    shift = 0.5 * (box[0] + box[1])
+    ma, mb = _manifold(a, deflection, shift), _manifold(b, deflection, shift)
+    inter = ma ^ mb
+    return {"volume": float(inter.volume()), "volume_a": float(ma.volume()),
+            "volume_b": float(mb.volume())}
+
+
+def exact_interference(a, b) -> float:
+    """Exact OCC common() volume a ∩ b (mm^3); use it on meshing-sector solids only."""
+    c = occ.common(a, b)
+    return occ.volume(c) if occ.count(c, "solid") else 0.0
+
+
+# ---------------------------------------------------------------- clearance in sections
+@dataclass(frozen=True)
+class SectionClearance:
+    """Minimum FS-CS distance per tooth and flank side in one transverse section.
+
+    teeth : (k,) FS tooth indices (tooth i in space i).  phi : (k,) material angles (rad).
+    clearance : {+1: (k,), -1: (k,)} mm, the exact minimum distance between the section edges
+    of the FS tooth and of the CS space on that side (0 if the sections overlap).
+    """
+
+    section: int
+    z: float
+    teeth: np.ndarray
+    phi: np.ndarray
+    clearance: dict[int, np.ndarray]
+
+
+def _edge_samples(edges, n: int = 200) -> tuple[np.ndarray, np.ndarray]:
+    from OCP.BRepAdaptor import BRepAdaptor_Curve
+
+    pts, owner = [], []
+    for k, e in enumerate(edges):
+        c = BRepAdaptor_Curve(e)
+        u = np.linspace(c.FirstParameter(), c.LastParameter(), n)
+        p = np.array([[c.Value(x).X(), c.Value(x).Y()] for x in u])
+        pts.append(p)
+        owner.append(np.full(n, k))
+    return np.vstack(pts), np.concatenate(owner)
+
+
+def _exact_distance(e1, e2) -> float:
+    from OCP.BRepExtrema import BRepExtrema_DistShapeShape
+
+    d = BRepExtrema_DistShapeShape(e1, e2)
+    if not d.IsDone():
+        raise CadError("exact edge distance failed")
+    return float(d.Value())
+
+
+def section_clearance(result: DesignResult, fs, cs, section: int, teeth: Sequence[int],
+                      wg_angle_rad: float = 0.0) -> SectionClearance:
+    """Slice the FS and CS solids in the plane of ``section`` (1-based) and measure, for each FS
+    tooth in ``teeth`` and each flank side, the minimum distance to its CS space.
+
+    Fast route (CAD-NOTES): slice (sector solids keep it cheap), sample the section edges,
+    KD-tree nearest pairs restricted to one side of the space axis and to the radial band of
+    the flanks, then the exact edge-edge distance of the closest pair.
+    """
+    from scipy.spatial import cKDTree
+
+    geom = result.geometry
+    s = result.sections[section - 1]
+    z = s.axial_position
+    fe, ce = occ.section_edges(fs, z), occ.section_edges(cs, z)
+    if not fe or not ce:
+        raise CadError(f"section {section}: the plane z = {z:.4f} mm misses a solid")
+    fp, fo = _edge_samples(fe)
+    cp, co = _edge_samples(ce)
+    fr, cr = np.hypot(*fp.T), np.hypot(*cp.T)
+    fa, ca = np.arctan2(fp[:, 0], fp[:, 1]), np.arctan2(cp[:, 0], cp[:, 1])
+    lo = s.profile.tip_radius - 0.3 * geom.module
+    hi = s.profile.root_radius + 0.1 * geom.module
+    pitch = 2 * math.pi / geom.z2
+    teeth = np.asarray(list(teeth))
+    out = {1: np.empty(teeth.size), -1: np.empty(teeth.size)}
+    for n, i in enumerate(teeth):
+        axis = i * pitch
+        for side in (1, -1):
+            rel_f = (fa - axis + math.pi) % (2 * math.pi) - math.pi
+            rel_c = (ca - axis + math.pi) % (2 * math.pi) - math.pi
+            mf = (side * rel_f > 0) & (side * rel_f < pitch / 2) & (fr > lo)
+            mc = (side * rel_c > 0) & (side * rel_c < pitch / 2) & (cr < hi)
+            if not mf.any() or not mc.any():
+                raise CadError(f"section {section}: no edges near tooth {i} side {side}")
+            tree = cKDTree(cp[mc])
+            d, j = tree.query(fp[mf])
+            k = int(np.argmin(d))
+            e_f = fe[fo[mf][k]]
+            e_c = ce[co[mc][j[k]]]
+            out[side][n] = _exact_distance(e_f, e_c)
+    phis = tooth_material_angles(geom.z1, geom.z2, wg_angle_rad, teeth)
+    return SectionClearance(section, z, teeth, phis, out)
+
+
+def core_backlash(result: DesignResult, section: int, phi: np.ndarray, side: int,
+                  profile=None) -> np.ndarray:
+    """The design engine's backlash (mm) of ``side`` in ``section`` at material angles ``phi``
+    (rad, any values: wrapped into the half-wave), against the section's spatial profile or
+    ``profile`` — the quantity of :mod:`strainwave.analysis.backlash`."""
+    geom = result.geometry
+    half = math.pi / geom.wave_count
+    ph = (np.asarray(phi, dtype=float) + half) % (2 * half) - half
+    prof = profile if profile is not None else result.sections[section - 1].profile
+    full = fs_flanks(geom, max(geom.rf1, geom.rb1 * (1 + 1e-12)))
+    return backlash_curves(result.curves[section - 1], full[side], ph, geom.z1, geom.z2,
+                           [prof], result.params.analysis.flank_samples)[0]
+
+
+def _polyline_backlash(result: DesignResult, section: int, phi: np.ndarray, side: int,
+                       cs_flank: np.ndarray, samples: int = 801) -> np.ndarray:
+    """Signed minimum distance (mm) from the FS flank (points in the CS radial band) of the
+    tooth at material angle phi to a CS flank polyline of space 0 (``(n, 2)``, tip -> root);
+    positive = gap.  Same definition as the core's backlash, for an arbitrary CS flank."""
+    from scipy.spatial import cKDTree
+
+    geom = result.geometry
+    curve = result.curves[side and section - 1]
+    full = fs_flanks(geom, max(geom.rf1, geom.rb1 * (1 + 1e-12)))[side]
+    t = np.linspace(full.t_min, full.t_max, samples)
+    fr = curve.frame(np.asarray(phi, dtype=float))
+    x = tooth_to_cs(fr, wg_angle(phi, geom.z1, geom.z2), full.points(t))  # (k, m, 2)
+    rlo, rhi = np.hypot(*cs_flank[0]), np.hypot(*cs_flank[-1])
+    # dense CS polyline and its outward (into the gap) normal
+    seg = np.linspace(0, 1, 8)[:-1]
+    dense = np.vstack([cs_flank[i] + seg[:, None] * (cs_flank[i + 1] - cs_flank[i])
+                       for i in range(len(cs_flank) - 1)] + [cs_flank[-1:]])
+    tree = cKDTree(dense)
+    out = np.full(len(phi), np.inf)
+    for k in range(len(phi)):
+        p = x[k]
+        centre = math.atan2(*fr.point[k]) + wg_angle(phi[k], geom.z1, geom.z2)
+        space = round(centre * geom.z2 / (2 * math.pi))
+        a = -space * 2 * math.pi / geom.z2
+        c, s_ = math.cos(a), math.sin(a)
+        q = np.stack([p[:, 0] * c + p[:, 1] * s_, -p[:, 0] * s_ + p[:, 1] * c], axis=-1)
+        r = np.hypot(*q.T)
+        q = q[(r >= rlo) & (r <= rhi)]
+        if q.size == 0:
+            continue
+        d, j = tree.query(q)
+        # sign: gap if the FS point is closer to the space axis than the CS flank point
+        ang_q = np.arctan2(q[:, 0], q[:, 1]) * side
+        ang_c = np.arctan2(dense[j, 0], dense[j, 1]) * side
+        out[k] = float(np.min(np.where(ang_q <= ang_c, d, -d)))
+    return out
+
+
+def ruled_backlash_difference(result: DesignResult, section: int, phi: np.ndarray, side: int
+                              ) -> dict[str, np.ndarray]:
+    """Backlash of the ruled (two-section) CS minus that of the N-section CS, from the section
+    profiles only (pure numpy).  Both are measured with the same polyline distance, so the
+    difference is free of the method's discretisation; ``spatial_check`` is the polyline
+    backlash of the spatial profile minus the core's value (validates the method)."""
+    n = len(result.sections)
+    s = result.sections[section - 1]
+    b = result.params.cup.face_width
+    frac = (result.sections[0].axial_position - s.axial_position) / b
+    ruled = ruled_profile_points(result.sections[0].profile, result.sections[n - 1].profile,
+                                 frac, side)
+    R = np.linspace(s.profile.tip_radius, s.profile.root_radius, ruled.shape[0])
+    spatial = polar(R, side * s.profile.half_angle(R, side))
+    j_r = _polyline_backlash(result, section, phi, side, ruled)
+    j_s = _polyline_backlash(result, section, phi, side, spatial)
+    return {"ruled": j_r, "spatial": j_s, "difference": j_r - j_s,
+            "spatial_check": j_s - core_backlash(result, section, phi, side)}
