@@ -5,7 +5,7 @@ import pytest
 from strainwave import design, load_preset
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _design(name: str):
     return design(load_preset(name))
 

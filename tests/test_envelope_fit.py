@@ -12,7 +12,7 @@ from strainwave.design import fs_flanks, section_curve
 from strainwave.errors import DesignError
 from strainwave.fitting import fit_involute_flank
 from strainwave.geometry import cs_space_half_angle
-from strainwave.kinematics import FirstOrderCurve, Cos2Shape, RigidCircle
+from strainwave.kinematics import Cos2Shape, FirstOrderCurve, RigidCircle
 from strainwave.params import FitMethod
 from strainwave.verify import envelope_vs_brute_force, rigid_pair_case, swept_boundary
 
@@ -24,10 +24,16 @@ G = P.gear.geometry
 def test_rigid_pair_is_internal_involute_with_x2_equal_x1(x1):
     from dataclasses import replace
 
-    gear = replace(P.gear, profile_shift_flexspline=x1, flexspline_tip_radius=None,
-                   tip_reduction_coefficient=0.0, flexspline_form_radius=None,
-                   neutral_radius=None, circular_spline_tip_radius=None,
-                   circular_spline_root_radius=None)
+    gear = replace(
+        P.gear,
+        profile_shift_flexspline=x1,
+        flexspline_tip_radius=None,
+        tip_reduction_coefficient=0.0,
+        flexspline_form_radius=None,
+        neutral_radius=None,
+        circular_spline_tip_radius=None,
+        circular_spline_root_radius=None,
+    )
     dx2, dist, g = rigid_pair_case(replace(P, gear=gear))
     assert dx2 < 1e-9
     assert dist < 1e-4 * 1e-3  # 1e-4 um
@@ -40,8 +46,9 @@ def test_rigid_pair_backlash_is_the_closed_form():
     curve = RigidCircle(G.neutral_radius, G.module * (G.z2 - G.z1) / 2)
     exact = G.s1 / (2 * G.r2)
     d = 2e-5
-    prof = CircularSplineProfile(exact + d, exact + d, G.r2 + 1.1, G.r2 + 1.9, G.rb2,
-                                 G.pressure_angle)
+    prof = CircularSplineProfile(
+        exact + d, exact + d, G.r2 + 1.1, G.r2 + 1.9, G.rb2, G.pressure_angle
+    )
     phi = np.radians(np.linspace(-3, 3, 601))
     for side, fl in fs_flanks(G, G.rf1).items():
         j = backlash_curves(curve, fl, phi, G.z1, G.z2, [prof], 81)[0]

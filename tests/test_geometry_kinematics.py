@@ -29,8 +29,9 @@ def test_flank_matches_seed_equations():
     fl = fs_flanks(G, G.rf1)[1]
     t = np.linspace(fl.t_min, fl.t_max, 50)
     mine = fl.points(t)
-    seed = seed_involute(t - math.tan(G.pressure_angle), G.r1, G.theta1, G.pressure_angle,
-                         G.neutral_radius)
+    seed = seed_involute(
+        t - math.tan(G.pressure_angle), G.r1, G.theta1, G.pressure_angle, G.neutral_radius
+    )
     assert np.max(np.abs(mine - seed)) < 1e-12
 
 
@@ -43,17 +44,22 @@ def test_flank_tangent_is_derivative():
 
 
 def test_pitch_point_thickness():
-    fl = InvoluteFlank.between_radii(G.rb1, G.theta1, G.pressure_angle, G.neutral_radius,
-                                     G.rf1, G.ra1)
+    fl = InvoluteFlank.between_radii(
+        G.rb1, G.theta1, G.pressure_angle, G.neutral_radius, G.rf1, G.ra1
+    )
     t_pitch = math.tan(G.pressure_angle)
     r, a = fl.polar(np.array([t_pitch]))
     assert r[0] == pytest.approx(G.r1, abs=1e-12)
     assert a[0] == pytest.approx(G.theta1, abs=1e-15)
-    assert 2 * G.r1 * G.theta1 == pytest.approx(0.5 * (math.pi / 2 + 6 * math.tan(G.pressure_angle)))
+    assert 2 * G.r1 * G.theta1 == pytest.approx(
+        0.5 * (math.pi / 2 + 6 * math.tan(G.pressure_angle))
+    )
 
 
 def test_cs_half_angle_at_pitch_circle():
-    assert cs_space_half_angle(np.array(G.r2), 0.0187, G.pressure_angle, G.rb2) == pytest.approx(0.0187)
+    assert cs_space_half_angle(np.array(G.r2), 0.0187, G.pressure_angle, G.rb2) == pytest.approx(
+        0.0187
+    )
     assert float(inv(math.radians(20))) == pytest.approx(0.014904383867336446, abs=1e-15)
 
 
@@ -67,11 +73,22 @@ def test_gear_ratio_and_rigid_rotation():
     assert np.max(np.abs(polar - phi * 2 / 202)) < 1e-14
 
 
-@pytest.mark.parametrize("deg,expected", [(0, 1.0), (10, 0.9535), (20, 0.8118), (30, 0.5691),
-                                          (45, 0.0390), (60, -0.5221), (90, -1.0879)])
+@pytest.mark.parametrize(
+    "deg,expected",
+    [
+        (0, 1.0),
+        (10, 0.9535),
+        (20, 0.8118),
+        (30, 0.5691),
+        (45, 0.0390),
+        (60, -0.5221),
+        (90, -1.0879),
+    ],
+)
 def test_four_roller_theory_table(deg, expected):
     assert float(FourRollerShape(math.radians(30)).value(np.radians(deg))) == pytest.approx(
-        expected, abs=5e-5)
+        expected, abs=5e-5
+    )
 
 
 @pytest.mark.parametrize("beta", [15.0, 30.0, 40.0])
@@ -81,8 +98,11 @@ def test_four_roller_closed_form_vs_series(beta):
     assert np.max(np.abs(FourRollerShape(b).value(phi) - four_roller_series(phi, b))) < 1e-9
 
 
-SHAPES = [Cos2Shape(), FourRollerShape(math.radians(30)),
-          TableShape(np.radians(np.arange(0, 180, 5.0)), np.cos(2 * np.radians(np.arange(0, 180, 5.0))))]
+SHAPES = [
+    Cos2Shape(),
+    FourRollerShape(math.radians(30)),
+    TableShape(np.radians(np.arange(0, 180, 5.0)), np.cos(2 * np.radians(np.arange(0, 180, 5.0)))),
+]
 
 
 @pytest.mark.parametrize("shape", SHAPES, ids=["cos2", "four_roller", "table"])
@@ -109,9 +129,12 @@ def test_table_shape_reproduces_cos2_within_interpolation_error():
     assert np.max(np.abs(tab.value(phi) - np.cos(2 * phi))) < 5 / 384 * h**4 * 16
 
 
-CURVES = [FirstOrderCurve(Cos2Shape(), 0.5, 50.375),
-          FirstOrderCurve(FourRollerShape(math.radians(30)), 0.5, 50.375),
-          ExactCurve(Cos2Shape(), 0.5, 50.375), RigidCircle(50.375, 0.5)]
+CURVES = [
+    FirstOrderCurve(Cos2Shape(), 0.5, 50.375),
+    FirstOrderCurve(FourRollerShape(math.radians(30)), 0.5, 50.375),
+    ExactCurve(Cos2Shape(), 0.5, 50.375),
+    RigidCircle(50.375, 0.5),
+]
 
 
 @pytest.mark.parametrize("curve", CURVES, ids=["first_cos2", "first_4roller", "exact", "rigid"])

@@ -43,7 +43,9 @@ def test_theta2_decreases_towards_diaphragm(name, request):
 def test_x2_standard_convention(seed80):
     s = seed80.section(5)
     g = seed80.geometry
-    assert s.space_width == pytest.approx(g.module * (math.pi / 2 + 2 * s.x2 * math.tan(g.pressure_angle)))
+    assert s.space_width == pytest.approx(
+        g.module * (math.pi / 2 + 2 * s.x2 * math.tan(g.pressure_angle))
+    )
     assert s.x2 == pytest.approx(3.005, abs=0.001)  # not the paper's garbled 2.6676
 
 

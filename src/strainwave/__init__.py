@@ -31,8 +31,21 @@ from .params import (  # noqa: E402
 )
 
 __all__ = [
-    "__version__", "design", "DesignResult", "SectionResult", "load_config", "load_preset",
-    "loads_config", "DesignParams", "GearParams", "WaveGeneratorParams", "CupParams",
-    "AnalysisParams", "StrainwaveError", "InputError", "DesignError", "ConvergenceError",
+    "__version__",
+    "design",
+    "DesignResult",
+    "SectionResult",
+    "load_config",
+    "load_preset",
+    "loads_config",
+    "DesignParams",
+    "GearParams",
+    "WaveGeneratorParams",
+    "CupParams",
+    "AnalysisParams",
+    "StrainwaveError",
+    "InputError",
+    "DesignError",
+    "ConvergenceError",
     "GeometryError",
 ]

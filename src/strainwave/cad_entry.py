@@ -15,8 +15,9 @@ def run_cad_checked(params: Any, result: Any, out_dir: Path, **kw: Any) -> list[
     try:
         import build123d  # noqa: F401
     except ImportError:
-        raise StrainwaveError('the CAD extra is not installed: pip install "strainwave[cad]"'
-                              ) from None
+        raise StrainwaveError(
+            'the CAD extra is not installed: pip install "strainwave[cad]"'
+        ) from None
     from .cad.command import run_cad  # type: ignore[import-not-found, unused-ignore]
 
     return list(run_cad(params, result, out_dir, **kw))

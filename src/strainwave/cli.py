@@ -36,8 +36,9 @@ class _Progress:
             return
         width = 30
         fill = int(width * done / total)
-        sys.stderr.write(f"\r{self.label} [{'#' * fill}{'.' * (width - fill)}] "
-                         f"{done}/{total} {what[:40]:<40}")
+        sys.stderr.write(
+            f"\r{self.label} [{'#' * fill}{'.' * (width - fill)}] {done}/{total} {what[:40]:<40}"
+        )
         if done >= total:
             sys.stderr.write("\n")
         sys.stderr.flush()
@@ -66,9 +67,11 @@ def _table(result: object) -> str:
     from .design import DesignResult
 
     assert isinstance(result, DesignResult)
-    head = (f"{'sec':>3} {'l mm':>7} {'w0 mm':>7} {'theta2 deg':>10} {'e2 mm':>7} {'x2':>7} "
-            f"{'ra2 mm':>8} {'rf2 mm':>8} {'fit um':>6} {'conjugate deg':>15} "
-            f"{'mesh deg':>15} {'jmin um':>8} {'planar jmin':>11}")
+    head = (
+        f"{'sec':>3} {'l mm':>7} {'w0 mm':>7} {'theta2 deg':>10} {'e2 mm':>7} {'x2':>7} "
+        f"{'ra2 mm':>8} {'rf2 mm':>8} {'fit um':>6} {'conjugate deg':>15} "
+        f"{'mesh deg':>15} {'jmin um':>8} {'planar jmin':>11}"
+    )
     lines = [f"strainwave {__version__}: {result.params.name}", head, "-" * len(head)]
 
     def iv(x: tuple[float, float] | None) -> str:
@@ -80,17 +83,24 @@ def _table(result: object) -> str:
             f"{s.space_width:7.4f} {s.x2:7.4f} {s.profile.tip_radius:8.4f} "
             f"{s.profile.root_radius:8.4f} {s.fit_max_deviation * 1e3:6.2f} "
             f"{iv(s.conjugate_interval[1]):>15} {iv(s.flanks[1].mesh_interval):>15} "
-            f"{s.flanks[1].min_backlash * 1e3:8.2f} {s.planar_flanks[1].min_backlash * 1e3:11.2f}")
+            f"{s.flanks[1].min_backlash * 1e3:8.2f} {s.planar_flanks[1].min_backlash * 1e3:11.2f}"
+        )
     z = result.meshing_zone
     pl = result.planar
-    lines.append(f"planar design: section {pl.reference_section} profile everywhere, theta2 = "
-                 f"{math.degrees(pl.profile.theta2_right):.4f} deg, x2 = {pl.x2:.4f}")
+    lines.append(
+        f"planar design: section {pl.reference_section} profile everywhere, theta2 = "
+        f"{math.degrees(pl.profile.theta2_right):.4f} deg, x2 = {pl.x2:.4f}"
+    )
     ratio = z["spatial"] / z["planar"] if z["planar"] > 0 else math.inf
-    lines.append(f"meshing zone (right flank): spatial {math.degrees(z['spatial']):.2f} deg, "
-                 f"planar {math.degrees(z['planar']):.2f} deg, ratio {ratio:.2f}")
+    lines.append(
+        f"meshing zone (right flank): spatial {math.degrees(z['spatial']):.2f} deg, "
+        f"planar {math.degrees(z['planar']):.2f} deg, ratio {ratio:.2f}"
+    )
     ep, epp = result.engaged_pairs_spatial, result.engaged_pairs_planar
-    lines.append(f"engaged tooth pairs (any section, both waves): spatial {ep['min']}-{ep['max']}, "
-                 f"planar {epp['min']}-{epp['max']}")
+    lines.append(
+        f"engaged tooth pairs (any section, both waves): spatial {ep['min']}-{ep['max']}, "
+        f"planar {epp['min']}-{epp['max']}"
+    )
     return "\n".join(lines)
 
 
@@ -139,8 +149,14 @@ def cmd_design(args: argparse.Namespace) -> int:
         if args.cad:
             from .cad_entry import run_cad_checked
 
-            run_cad_checked(params, result, tmp, teeth=args.teeth, wg_angle_deg=args.wg_angle,
-                            progress=_Progress("cad"))
+            run_cad_checked(
+                params,
+                result,
+                tmp,
+                teeth=args.teeth,
+                wg_angle_deg=args.wg_angle,
+                progress=_Progress("cad"),
+            )
 
     _with_tmp(Path(args.out), work)
     print(_table(result))
@@ -158,8 +174,14 @@ def cmd_cad(args: argparse.Namespace) -> int:
     result = design(params)  # type: ignore[arg-type]
 
     def work(tmp: Path) -> None:
-        run_cad_checked(params, result, tmp, teeth=args.teeth, wg_angle_deg=args.wg_angle,
-                        progress=_Progress("cad"))
+        run_cad_checked(
+            params,
+            result,
+            tmp,
+            teeth=args.teeth,
+            wg_angle_deg=args.wg_angle,
+            progress=_Progress("cad"),
+        )
 
     _with_tmp(Path(args.out), work)
     print(f"wrote CAD files to {args.out}")
@@ -201,8 +223,10 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="strainwave", description="Spatial circular-spline tooth profiles for "
-                "cup-type strain wave gears.")
+    p = _Parser(
+        prog="strainwave",
+        description="Spatial circular-spline tooth profiles for cup-type strain wave gears.",
+    )
     p.add_argument("--version", action="version", version=f"strainwave {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
@@ -210,10 +234,20 @@ def build_parser() -> argparse.ArgumentParser:
         sp.add_argument("config", nargs="?", help="design file (TOML)")
         sp.add_argument("--example", metavar="NAME", help="use a built-in preset instead")
         sp.add_argument("--out", required=True, metavar="DIR", help="output directory")
-        sp.add_argument("--teeth", type=int, default=None, metavar="K",
-                        help="CAD: build only K teeth around the meshing zone")
-        sp.add_argument("--wg-angle", type=float, default=0.0, metavar="DEG",
-                        help="CAD: wave-generator angle of the deformed flexspline")
+        sp.add_argument(
+            "--teeth",
+            type=int,
+            default=None,
+            metavar="K",
+            help="CAD: build only K teeth around the meshing zone",
+        )
+        sp.add_argument(
+            "--wg-angle",
+            type=float,
+            default=0.0,
+            metavar="DEG",
+            help="CAD: wave-generator angle of the deformed flexspline",
+        )
 
     d = sub.add_parser("design", help="compute a design and write results")
     src(d)

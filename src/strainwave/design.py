@@ -15,7 +15,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .analysis.backlash import CircularSplineProfile, backlash_curves, engaged_pairs, intervals_where
+from .analysis.backlash import (
+    CircularSplineProfile,
+    backlash_curves,
+    engaged_pairs,
+    intervals_where,
+)
 from .conjugate.envelope import EnvelopeResult, solve_envelope
 from .conventions import FloatArray
 from .errors import DesignError
@@ -27,8 +32,15 @@ from .kinematics.shapes import make_shape
 from .params import DesignParams, GearGeometry, Kinematics
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
 
-__all__ = ["FlankAnalysis", "SectionResult", "PlanarResult", "DesignResult", "design",
-           "section_curve", "fs_flanks"]
+__all__ = [
+    "FlankAnalysis",
+    "SectionResult",
+    "PlanarResult",
+    "DesignResult",
+    "design",
+    "section_curve",
+    "fs_flanks",
+]
 
 Progress = Callable[[int, int, str], None]
 
@@ -117,19 +129,26 @@ class DesignResult:
 
 def fs_flanks(geom: GearGeometry, r_lo: float) -> dict[int, InvoluteFlank]:
     """Right (+1) and left (-1) FS involute flanks from radius ``r_lo`` to the tip."""
-    right = InvoluteFlank.between_radii(geom.rb1, geom.theta1, geom.pressure_angle,
-                                        geom.neutral_radius, r_lo, geom.ra1, 1)
+    right = InvoluteFlank.between_radii(
+        geom.rb1, geom.theta1, geom.pressure_angle, geom.neutral_radius, r_lo, geom.ra1, 1
+    )
     return {1: right, -1: right.mirrored()}
 
 
-def section_curve(params: DesignParams, w0: float,
-                  tolerances: Tolerances = DEFAULT_TOLERANCES) -> NeutralCurve:
+def section_curve(
+    params: DesignParams, w0: float, tolerances: Tolerances = DEFAULT_TOLERANCES
+) -> NeutralCurve:
     """The deformed neutral curve of a section with major-axis displacement ``w0``."""
     geom = params.gear.geometry
     shape = make_shape(params.wave_generator, geom.wave_count)
     if params.analysis.kinematics is Kinematics.EXACT:
-        return ExactCurve(shape, w0, geom.neutral_radius, tolerances.exact_kinematics_samples,
-                          tolerances.newton_polish_steps)
+        return ExactCurve(
+            shape,
+            w0,
+            geom.neutral_radius,
+            tolerances.exact_kinematics_samples,
+            tolerances.newton_polish_steps,
+        )
     return FirstOrderCurve(shape, w0, geom.neutral_radius)
 
 
@@ -137,12 +156,19 @@ def _cs_profile(params: DesignParams, data: dict, x2_ref: float) -> CircularSpli
     geom, gp = params.gear.geometry, params.gear
     x2 = data["x2"]
     shift = (x2 - x2_ref) * geom.module if gp.circular_spline_radii_follow_shift else 0.0
-    ra2 = (gp.circular_spline_tip_radius + shift if gp.circular_spline_tip_radius is not None
-           else geom.cs_tip_radius(x2))
-    rf2 = (gp.circular_spline_root_radius + shift if gp.circular_spline_root_radius is not None
-           else geom.cs_root_radius(x2))
-    return CircularSplineProfile(data["fit"][1].theta2, data["fit"][-1].theta2, ra2, rf2,
-                                 geom.rb2, geom.pressure_angle)
+    ra2 = (
+        gp.circular_spline_tip_radius + shift
+        if gp.circular_spline_tip_radius is not None
+        else geom.cs_tip_radius(x2)
+    )
+    rf2 = (
+        gp.circular_spline_root_radius + shift
+        if gp.circular_spline_root_radius is not None
+        else geom.cs_root_radius(x2)
+    )
+    return CircularSplineProfile(
+        data["fit"][1].theta2, data["fit"][-1].theta2, ra2, rf2, geom.rb2, geom.pressure_angle
+    )
 
 
 def _flank_analysis(side: int, j: FloatArray, phi: FloatArray, thr: float) -> FlankAnalysis:
@@ -153,8 +179,14 @@ def _flank_analysis(side: int, j: FloatArray, phi: FloatArray, thr: float) -> Fl
         jmin, jphi = float(jj[i]), float(phi[i])
     else:
         jmin, jphi = math.inf, math.nan
-    return FlankAnalysis(side, j, intervals_where(meshing_mask(j, thr), phi),
-                         intervals_where(j < -thr, phi), jmin, jphi)
+    return FlankAnalysis(
+        side,
+        j,
+        intervals_where(meshing_mask(j, thr), phi),
+        intervals_where(j < -thr, phi),
+        jmin,
+        jphi,
+    )
 
 
 def meshing_mask(j: FloatArray, thr: float) -> np.ndarray:
@@ -174,26 +206,31 @@ def meshing_mask(j: FloatArray, thr: float) -> np.ndarray:
     return out
 
 
-def _require_working(index: int, w0: float, rc: dict[str, float],
-                     conj: dict[int, tuple[float, float] | None]) -> None:
+def _require_working(
+    index: int, w0: float, rc: dict[str, float], conj: dict[int, tuple[float, float] | None]
+) -> None:
     """Raise DesignError for a section that cannot work."""
     what = {
         "tip_to_tip_minor_mm": "the FS tip does not clear the CS tip on the minor axis (the teeth "
-                               "cannot disengage: interference all round); increase "
-                               "wave_generator.deformation_coefficient or the CS tip radius",
+        "cannot disengage: interference all round); increase "
+        "wave_generator.deformation_coefficient or the CS tip radius",
         "tip_to_root_major_mm": "the FS tip hits the CS root on the major axis; reduce the "
-                                "deformation or increase the CS root radius",
+        "deformation or increase the CS root radius",
         "root_to_tip_major_mm": "the CS tip hits the FS root on the major axis; reduce the "
-                                "deformation or increase the CS tip radius",
+        "deformation or increase the CS tip radius",
     }
     for key, msg in what.items():
         if rc[key] <= 0:
-            raise DesignError(f"section {index} (w0 = {w0:.4f} mm): radial clearance {key[:-3]} "
-                              f"= {rc[key] * 1e3:.1f} um <= 0: {msg}")
+            raise DesignError(
+                f"section {index} (w0 = {w0:.4f} mm): radial clearance {key[:-3]} "
+                f"= {rc[key] * 1e3:.1f} um <= 0: {msg}"
+            )
     if conj[1] is None or conj[-1] is None:
-        raise DesignError(f"section {index} (w0 = {w0:.4f} mm): no conjugate contact on the active "
-                          "CS flank (the envelope never reaches between the CS tip and root "
-                          "circles); increase wave_generator.deformation_coefficient")
+        raise DesignError(
+            f"section {index} (w0 = {w0:.4f} mm): no conjugate contact on the active "
+            "CS flank (the envelope never reaches between the CS tip and root "
+            "circles); increase wave_generator.deformation_coefficient"
+        )
 
 
 def _measure(masks: list[np.ndarray], step: float) -> float:
@@ -207,8 +244,12 @@ def _pairs_stats(counts: np.ndarray) -> dict[str, float]:
     return {"min": int(counts.min()), "max": int(counts.max()), "mean": float(counts.mean())}
 
 
-def design(params: DesignParams, *, progress: Progress | None = None,
-           tolerances: Tolerances = DEFAULT_TOLERANCES) -> DesignResult:
+def design(
+    params: DesignParams,
+    *,
+    progress: Progress | None = None,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> DesignResult:
     """Compute the spatial CS design of ``params``.
 
     Raises
@@ -217,14 +258,14 @@ def design(params: DesignParams, *, progress: Progress | None = None,
         If a section has no conjugate contact, or the teeth cannot disengage / clear radially.
     """
     geom = params.gear.geometry
-    gp, an, cup = params.gear, params.analysis, params.cup
+    an, cup = params.analysis, params.cup
     waves = geom.wave_count
     w0_ref = params.wave_generator.deformation_coefficient * geom.module
     w0s = section_displacements(cup, w0_ref)
     positions = cup.axial_positions()
     half = math.pi / waves
     n_phi = int(round(2 * half / an.backlash_step))
-    phi = -half + np.arange(n_phi) * (2 * half / n_phi)
+    phi: FloatArray = np.asarray(-half + np.arange(n_phi) * (2 * half / n_phi), dtype=np.float64)
     step = 2 * half / n_phi
     active = fs_flanks(geom, geom.form_radius)
     full = fs_flanks(geom, max(geom.rf1, geom.rb1 * (1 + 1e-12)))
@@ -243,17 +284,24 @@ def design(params: DesignParams, *, progress: Progress | None = None,
         fits: dict[int, FlankFit] = {}
         for side, fl in active.items():
             try:
-                e = solve_envelope(curve, fl, t_active, geom.z1, geom.z2,
-                                   binding_base_radius=geom.rb2, waves=waves,
-                                   tolerances=tolerances)
+                e = solve_envelope(
+                    curve,
+                    fl,
+                    t_active,
+                    geom.z1,
+                    geom.z2,
+                    binding_base_radius=geom.rb2,
+                    waves=waves,
+                    tolerances=tolerances,
+                )
             except DesignError as exc:
                 raise DesignError(f"section {k + 1} (w0 = {w0:.4f} mm): {exc}") from None
             env[side] = e
-            fits[side] = fit_involute_flank(e.radius, e.angle * side, geom.pressure_angle,
-                                            geom.rb2, an.fit_method)
+            fits[side] = fit_involute_flank(
+                e.radius, e.angle * side, geom.pressure_angle, geom.rb2, an.fit_method
+            )
         e2 = geom.r2 * (fits[1].theta2 + fits[-1].theta2)
-        partial.append({"env": env, "fit": fits, "e2": e2,
-                        "x2": geom.x2_from_space_width(e2)})
+        partial.append({"env": env, "fit": fits, "e2": e2, "x2": geom.x2_from_space_width(e2)})
     ref_cup = cup.reference_index
     for data in partial:
         data["profile"] = _cs_profile(params, data, partial[ref_cup]["x2"])
@@ -263,8 +311,10 @@ def design(params: DesignParams, *, progress: Progress | None = None,
     thr = an.backlash_threshold
     offsets = np.arange(0.0, 2 * math.pi / geom.z1, step)
     sections: list[SectionResult] = []
-    masks: dict[str, dict[int, list[np.ndarray]]] = {"spatial": {1: [], -1: []},
-                                                      "planar": {1: [], -1: []}}
+    masks: dict[str, dict[int, list[np.ndarray]]] = {
+        "spatial": {1: [], -1: []},
+        "planar": {1: [], -1: []},
+    }
     any_sp = np.zeros(offsets.size)
     pairs_sp_all: list[np.ndarray] = []
     pairs_pl_all: list[np.ndarray] = []
@@ -277,15 +327,18 @@ def design(params: DesignParams, *, progress: Progress | None = None,
         pflanks: dict[int, FlankAnalysis] = {}
         conj: dict[int, tuple[float, float] | None] = {}
         for side in (1, -1):
-            j = backlash_curves(curve, full[side], phi, geom.z1, geom.z2,
-                                [prof, planar.profile], an.flank_samples)
+            j = backlash_curves(
+                curve, full[side], phi, geom.z1, geom.z2, [prof, planar.profile], an.flank_samples
+            )
             flanks[side] = _flank_analysis(side, j[0], phi, thr)
             pflanks[side] = _flank_analysis(side, j[1], phi, thr)
             masks["spatial"][side].append(meshing_mask(j[0], thr))
             masks["planar"][side].append(meshing_mask(j[1], thr))
             e = data["env"][side]
             band = (e.radius >= prof.tip_radius) & (e.radius <= prof.root_radius)
-            conj[side] = (float(e.phi[band].min()), float(e.phi[band].max())) if band.any() else None
+            conj[side] = (
+                (float(e.phi[band].min()), float(e.phi[band].max())) if band.any() else None
+            )
         mesh_sp = masks["spatial"][1][-1] | masks["spatial"][-1][-1]
         mesh_pl = masks["planar"][1][-1] | masks["planar"][-1][-1]
         c_sp = engaged_pairs(mesh_sp, phi, geom.z1, waves, offsets)
@@ -299,21 +352,42 @@ def design(params: DesignParams, *, progress: Progress | None = None,
             "tip_to_tip_minor_mm": prof.tip_radius - (geom.ra1 + wmin),
         }
         _require_working(k + 1, w0s[k], rc, conj)
-        sections.append(SectionResult(
-            index=k + 1, axial_position=positions[k], w0=w0s[k], envelope=data["env"],
-            fit=data["fit"], profile=prof, space_width=data["e2"], x2=data["x2"],
-            conjugate_interval=conj, flanks=flanks, planar_flanks=pflanks,
-            radial_clearance=rc, engaged_pairs=_pairs_stats(c_sp)))
+        sections.append(
+            SectionResult(
+                index=k + 1,
+                axial_position=positions[k],
+                w0=w0s[k],
+                envelope=data["env"],
+                fit=data["fit"],
+                profile=prof,
+                space_width=data["e2"],
+                x2=data["x2"],
+                conjugate_interval=conj,
+                flanks=flanks,
+                planar_flanks=pflanks,
+                radial_clearance=rc,
+                engaged_pairs=_pairs_stats(c_sp),
+            )
+        )
         any_sp = np.maximum(any_sp, c_sp)
-    zone = {"spatial": _measure(masks["spatial"][1], step),
-            "planar": _measure(masks["planar"][1], step)}
-    zone_l = {"spatial": _measure(masks["spatial"][-1], step),
-              "planar": _measure(masks["planar"][-1], step)}
+    zone = {
+        "spatial": _measure(masks["spatial"][1], step),
+        "planar": _measure(masks["planar"][1], step),
+    }
+    zone_l = {
+        "spatial": _measure(masks["spatial"][-1], step),
+        "planar": _measure(masks["planar"][-1], step),
+    }
     if progress:
         progress(total_steps, total_steps, "done")
     return DesignResult(
-        params=params, geometry=geom, phi=phi, sections=sections, planar=planar,
-        meshing_zone=zone, meshing_zone_left=zone_l,
+        params=params,
+        geometry=geom,
+        phi=phi,
+        sections=sections,
+        planar=planar,
+        meshing_zone=zone,
+        meshing_zone_left=zone_l,
         engaged_pairs_spatial=_pairs_stats(np.max(pairs_sp_all, axis=0)),
         engaged_pairs_planar=_pairs_stats(np.max(pairs_pl_all, axis=0)),
         curves=curves,

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from enum import Enum
+from enum import Enum, StrEnum
 
 from .errors import InputError
 
@@ -34,7 +34,7 @@ def inv(alpha: float) -> float:
     return math.tan(alpha) - alpha
 
 
-class WaveGeneratorShape(str, Enum):
+class WaveGeneratorShape(StrEnum):
     """Radial displacement shape ``w(phi) / w0`` of the neutral curve."""
 
     COS2 = "cos2"
@@ -42,7 +42,7 @@ class WaveGeneratorShape(str, Enum):
     TABLE = "table"
 
 
-class ConingLaw(str, Enum):
+class ConingLaw(StrEnum):
     """How the major-axis displacement w0 varies along the cup axis."""
 
     STRAIGHT = "straight"  # w0 proportional to the distance from the diaphragm
@@ -50,14 +50,14 @@ class ConingLaw(str, Enum):
     NONE = "none"  # every section deforms like the reference section
 
 
-class Kinematics(str, Enum):
+class Kinematics(StrEnum):
     """Mapping between the material angle and the deformed neutral curve (THEORY 2.1)."""
 
     FIRST_ORDER = "first_order"  # rho = r_m + w(phi), psi = phi + v/r_m, v = -int w
     EXACT = "exact"  # rho(psi) = r_m + w(psi), phi from the arc length
 
 
-class FitMethod(str, Enum):
+class FitMethod(StrEnum):
     """How the manufacturable CS involute is fitted to the conjugate points (THEORY 1.6)."""
 
     UNILATERAL = "unilateral"  # no interference, touching the conjugate at one point
@@ -70,7 +70,7 @@ def _enum(cls: type[Enum], key: str, value: object) -> Enum:
     try:
         return cls(value)
     except ValueError:
-        options = ", ".join(repr(m.value) for m in cls)  # type: ignore[attr-defined]
+        options = ", ".join(repr(m.value) for m in cls)
         raise InputError(key, f"got {value!r}; valid options are {options}") from None
 
 
@@ -100,9 +100,8 @@ def _check_range(
     hint: str = "",
 ) -> None:
     v = _number(key, value, integer=integer)
-    bad = (
-        (lo is not None and (v <= lo if lo_open else v < lo))
-        or (hi is not None and (v >= hi if hi_open else v > hi))
+    bad = (lo is not None and (v <= lo if lo_open else v < lo)) or (
+        hi is not None and (v >= hi if hi_open else v > hi)
     )
     if bad:
         left = "(" if lo_open else "["
@@ -111,7 +110,9 @@ def _check_range(
         hi_s = "inf" if hi is None else f"{hi:g}"
         u = f" {unit}" if unit else ""
         extra = f"; {hint}" if hint else ""
-        raise InputError(key, f"got {value!r}{u}; valid range is {left}{lo_s}, {hi_s}{right}{u}{extra}")
+        raise InputError(
+            key, f"got {value!r}{u}; valid range is {left}{lo_s}, {hi_s}{right}{u}{extra}"
+        )
 
 
 @dataclass(frozen=True)
@@ -169,69 +170,142 @@ class GearParams:
 
     def __post_init__(self) -> None:
         k = "gear."
-        _check_range(k + "tooth_count_flexspline", self.tooth_count_flexspline, 20, 2000,
-                     integer=True)
-        _check_range(k + "tooth_count_circular_spline", self.tooth_count_circular_spline, 22,
-                     2100, integer=True)
-        _check_range(k + "wave_count", self.wave_count, 2, 3, integer=True,
-                     hint="strainwave models double-wave (2) and triple-wave (3) drives")
+        _check_range(
+            k + "tooth_count_flexspline", self.tooth_count_flexspline, 20, 2000, integer=True
+        )
+        _check_range(
+            k + "tooth_count_circular_spline",
+            self.tooth_count_circular_spline,
+            22,
+            2100,
+            integer=True,
+        )
+        _check_range(
+            k + "wave_count",
+            self.wave_count,
+            2,
+            3,
+            integer=True,
+            hint="strainwave models double-wave (2) and triple-wave (3) drives",
+        )
         dz = int(self.tooth_count_circular_spline) - int(self.tooth_count_flexspline)
         if dz <= 0 or dz % int(self.wave_count) != 0:
             raise InputError(
                 k + "tooth_count_circular_spline",
                 f"tooth difference z2 - z1 must be a positive multiple of the wave count, got "
                 f"{dz} ({self.tooth_count_circular_spline} - {self.tooth_count_flexspline}) for "
-                f"{self.wave_count} waves; e.g. set it to {int(self.tooth_count_flexspline) + int(self.wave_count)}",
+                f"{self.wave_count} waves; e.g. set it to "
+                f"{int(self.tooth_count_flexspline) + int(self.wave_count)}",
             )
         _check_range(k + "module", self.module, 0.05, 10.0, unit="mm")
-        _check_range(k + "pressure_angle_deg", math.degrees(_number(k + "pressure_angle_deg",
-                     self.pressure_angle)), 10.0, 40.0, unit="deg")
+        _check_range(
+            k + "pressure_angle_deg",
+            math.degrees(_number(k + "pressure_angle_deg", self.pressure_angle)),
+            10.0,
+            40.0,
+            unit="deg",
+        )
         _check_range(k + "profile_shift_flexspline", self.profile_shift_flexspline, -2.0, 6.0)
         _check_range(k + "addendum_coefficient", self.addendum_coefficient, 0.3, 1.5)
-        _check_range(k + "dedendum_clearance_coefficient", self.dedendum_clearance_coefficient,
-                     0.0, 1.0)
+        _check_range(
+            k + "dedendum_clearance_coefficient", self.dedendum_clearance_coefficient, 0.0, 1.0
+        )
         _check_range(k + "tip_reduction_coefficient", self.tip_reduction_coefficient, 0.0, 1.0)
         g = self._radii_unchecked()
         if self.flexspline_tip_radius is not None:
-            _check_range(k + "flexspline_tip_radius_mm", self.flexspline_tip_radius,
-                         g["rf1"], g["r1"] + (self.addendum_coefficient + self.profile_shift_flexspline) * self.module,
-                         lo_open=True, unit="mm",
-                         hint="the FS tip must lie above the FS root circle and not above the standard tip circle")
+            _check_range(
+                k + "flexspline_tip_radius_mm",
+                self.flexspline_tip_radius,
+                g["rf1"],
+                g["r1"] + (self.addendum_coefficient + self.profile_shift_flexspline) * self.module,
+                lo_open=True,
+                unit="mm",
+                hint="the FS tip must lie above the FS root circle and not above the standard "
+                "tip circle",
+            )
         if self.neutral_radius is not None and self.rim_thickness is not None:
-            raise InputError(k + "neutral_radius_mm",
-                             "give either neutral_radius_mm or rim_thickness_mm, not both")
+            raise InputError(
+                k + "neutral_radius_mm",
+                "give either neutral_radius_mm or rim_thickness_mm, not both",
+            )
         if self.rim_thickness is not None:
-            _check_range(k + "rim_thickness_mm", self.rim_thickness, 0.0, g["rf1"],
-                         lo_open=True, hi_open=True, unit="mm")
+            _check_range(
+                k + "rim_thickness_mm",
+                self.rim_thickness,
+                0.0,
+                g["rf1"],
+                lo_open=True,
+                hi_open=True,
+                unit="mm",
+            )
         if self.neutral_radius is not None:
-            _check_range(k + "neutral_radius_mm", self.neutral_radius, 0.5 * g["rf1"], g["rf1"],
-                         hi_open=True, unit="mm",
-                         hint="the neutral line must lie inside the rim, below the FS tooth root "
-                              f"circle rf1 = {g['rf1']:.4f} mm")
+            _check_range(
+                k + "neutral_radius_mm",
+                self.neutral_radius,
+                0.5 * g["rf1"],
+                g["rf1"],
+                hi_open=True,
+                unit="mm",
+                hint="the neutral line must lie inside the rim, below the FS tooth root "
+                f"circle rf1 = {g['rf1']:.4f} mm",
+            )
         rb1 = g["r1"] * math.cos(self.pressure_angle)
         if self.flexspline_form_radius is not None:
-            _check_range(k + "flexspline_form_radius_mm", self.flexspline_form_radius,
-                         max(rb1, g["rf1"]), g["ra1"], hi_open=True, unit="mm",
-                         hint="the active flank starts above the root and the base circle")
+            _check_range(
+                k + "flexspline_form_radius_mm",
+                self.flexspline_form_radius,
+                max(rb1, g["rf1"]),
+                g["ra1"],
+                hi_open=True,
+                unit="mm",
+                hint="the active flank starts above the root and the base circle",
+            )
         if self.circular_spline_tip_radius is not None:
-            _check_range(k + "circular_spline_tip_radius_mm", self.circular_spline_tip_radius,
-                         g["r2"] * math.cos(self.pressure_angle), None, lo_open=True, unit="mm",
-                         hint="the CS tip circle must lie outside the CS base circle")
+            _check_range(
+                k + "circular_spline_tip_radius_mm",
+                self.circular_spline_tip_radius,
+                g["r2"] * math.cos(self.pressure_angle),
+                None,
+                lo_open=True,
+                unit="mm",
+                hint="the CS tip circle must lie outside the CS base circle",
+            )
         if self.circular_spline_root_radius is not None:
             lo = self.circular_spline_tip_radius if self.circular_spline_tip_radius else g["r2"]
-            _check_range(k + "circular_spline_root_radius_mm", self.circular_spline_root_radius,
-                         lo, None, lo_open=True, unit="mm",
-                         hint="the CS root circle must lie outside its tip circle")
+            _check_range(
+                k + "circular_spline_root_radius_mm",
+                self.circular_spline_root_radius,
+                lo,
+                None,
+                lo_open=True,
+                unit="mm",
+                hint="the CS root circle must lie outside its tip circle",
+            )
 
     def _radii_unchecked(self) -> dict[str, float]:
         m = self.module
         r1 = m * self.tooth_count_flexspline / 2.0
         r2 = m * self.tooth_count_circular_spline / 2.0
-        rf1 = r1 - (self.addendum_coefficient + self.dedendum_clearance_coefficient
-                    - self.profile_shift_flexspline) * m
-        ra1 = (self.flexspline_tip_radius if self.flexspline_tip_radius is not None else
-               r1 + (self.addendum_coefficient + self.profile_shift_flexspline
-                     - self.tip_reduction_coefficient) * m)
+        rf1 = (
+            r1
+            - (
+                self.addendum_coefficient
+                + self.dedendum_clearance_coefficient
+                - self.profile_shift_flexspline
+            )
+            * m
+        )
+        ra1 = (
+            self.flexspline_tip_radius
+            if self.flexspline_tip_radius is not None
+            else r1
+            + (
+                self.addendum_coefficient
+                + self.profile_shift_flexspline
+                - self.tip_reduction_coefficient
+            )
+            * m
+        )
         return {"r1": r1, "r2": r2, "rf1": rf1, "ra1": ra1}
 
     @property
@@ -279,7 +353,11 @@ class GearGeometry:
         else:
             rm = rad["rf1"] - 0.5 * m  # default rim 1 m thick below the root
         s1 = m * (math.pi / 2.0 + 2.0 * g.profile_shift_flexspline * math.tan(a))
-        form = g.flexspline_form_radius if g.flexspline_form_radius is not None else rad["rf1"] + 0.2 * m
+        form = (
+            g.flexspline_form_radius
+            if g.flexspline_form_radius is not None
+            else rad["rf1"] + 0.2 * m
+        )
         return cls(
             z1=int(g.tooth_count_flexspline),
             z2=int(g.tooth_count_circular_spline),
@@ -307,11 +385,13 @@ class GearGeometry:
 
     def cs_root_radius(self, x2: float) -> float:
         """Standard CS root radius for shift x2: ``rf2 = r2 + (x2 + ha* + c*) m``."""
-        return self.r2 + (x2 + self.addendum_coefficient
-                          + self.dedendum_clearance_coefficient) * self.module
+        return (
+            self.r2
+            + (x2 + self.addendum_coefficient + self.dedendum_clearance_coefficient) * self.module
+        )
 
     def x2_from_space_width(self, e2: float) -> float:
-        """Standard-convention CS shift from the pitch space width: ``e2 = m (pi/2 + 2 x2 tan a0)``."""
+        """Standard-convention CS shift from the space width ``e2 = m (pi/2 + 2 x2 tan a0)``."""
         return (e2 / self.module - math.pi / 2.0) / (2.0 * math.tan(self.pressure_angle))
 
 
@@ -341,15 +421,30 @@ class WaveGeneratorParams:
     def __post_init__(self) -> None:
         k = "wave_generator."
         object.__setattr__(self, "shape", _enum(WaveGeneratorShape, k + "shape", self.shape))
-        _check_range(k + "deformation_coefficient", self.deformation_coefficient, 0.0, 3.0,
-                     lo_open=True, hint="w0 = w0* m on the major axis; 0.8-1.2 is usual")
-        _check_range(k + "installation_angle_deg", math.degrees(_number(
-            k + "installation_angle_deg", self.installation_angle)), 0.0, 90.0,
-            lo_open=True, hi_open=True, unit="deg")
+        _check_range(
+            k + "deformation_coefficient",
+            self.deformation_coefficient,
+            0.0,
+            3.0,
+            lo_open=True,
+            hint="w0 = w0* m on the major axis; 0.8-1.2 is usual",
+        )
+        _check_range(
+            k + "installation_angle_deg",
+            math.degrees(_number(k + "installation_angle_deg", self.installation_angle)),
+            0.0,
+            90.0,
+            lo_open=True,
+            hi_open=True,
+            unit="deg",
+        )
         if self.shape is WaveGeneratorShape.TABLE:
             if len(self.table_angles) < 8 or len(self.table_angles) != len(self.table_values):
-                raise InputError(k + "table", f"needs >= 8 (angle, value) pairs of equal length, got "
-                                 f"{len(self.table_angles)} angles and {len(self.table_values)} values")
+                raise InputError(
+                    k + "table",
+                    f"needs >= 8 (angle, value) pairs of equal length, got "
+                    f"{len(self.table_angles)} angles and {len(self.table_values)} values",
+                )
             for i, (a, v) in enumerate(zip(self.table_angles, self.table_values, strict=True)):
                 _number(f"{k}table.phi_deg[{i}]", a)
                 _number(f"{k}table.w_rel[{i}]", v)
@@ -393,22 +488,37 @@ class CupParams:
         _check_range(k + "cup_length_mm", self.cup_length, 1.0, 2000.0, unit="mm")
         _check_range(k + "face_width_mm", self.face_width, 0.0, None, lo_open=True, unit="mm")
         if self.face_width >= self.cup_length:
-            raise InputError(k + "face_width_mm", f"got {self.face_width} mm; the face width must "
-                             f"be shorter than the cup length {self.cup_length} mm")
+            raise InputError(
+                k + "face_width_mm",
+                f"got {self.face_width} mm; the face width must "
+                f"be shorter than the cup length {self.cup_length} mm",
+            )
         _check_range(k + "section_count", self.section_count, 2, 101, integer=True)
         if self.reference_section is not None:
-            _check_range(k + "reference_section", self.reference_section, 1, self.section_count,
-                         integer=True, hint="1 is the open end, section_count the diaphragm end")
+            _check_range(
+                k + "reference_section",
+                self.reference_section,
+                1,
+                self.section_count,
+                integer=True,
+                hint="1 is the open end, section_count the diaphragm end",
+            )
         if self.coning is ConingLaw.TABLE:
             if len(self.table_positions) < 2 or len(self.table_positions) != len(self.table_w0):
-                raise InputError(k + "coning_table", "needs >= 2 (position, w0) pairs of equal length")
-            if any(b <= a for a, b in zip(self.table_positions, self.table_positions[1:], strict=False)):
+                raise InputError(
+                    k + "coning_table", "needs >= 2 (position, w0) pairs of equal length"
+                )
+            if any(
+                b <= a for a, b in zip(self.table_positions, self.table_positions[1:], strict=False)
+            ):
                 raise InputError(k + "coning_table.position_mm", "positions must increase strictly")
             lo, hi = self.cup_length - self.face_width, self.cup_length
             if self.table_positions[0] > lo + 1e-9 or self.table_positions[-1] < hi - 1e-9:
-                raise InputError(k + "coning_table.position_mm",
-                                 f"must cover the toothed length [{lo:g}, {hi:g}] mm, got "
-                                 f"[{self.table_positions[0]:g}, {self.table_positions[-1]:g}]")
+                raise InputError(
+                    k + "coning_table.position_mm",
+                    f"must cover the toothed length [{lo:g}, {hi:g}] mm, got "
+                    f"[{self.table_positions[0]:g}, {self.table_positions[-1]:g}]",
+                )
             for i, w in enumerate(self.table_w0):
                 _check_range(f"{k}coning_table.w0_mm[{i}]", w, 0.0, None, lo_open=True, unit="mm")
 
@@ -461,14 +571,26 @@ class AnalysisParams:
         k = "analysis."
         object.__setattr__(self, "kinematics", _enum(Kinematics, k + "kinematics", self.kinematics))
         object.__setattr__(self, "fit_method", _enum(FitMethod, k + "fit_method", self.fit_method))
-        _check_range(k + "backlash_threshold_um", _number(k + "backlash_threshold_um",
-                     self.backlash_threshold) * 1e3, 0.0, 100.0, lo_open=True, unit="um")
-        _check_range(k + "backlash_step_deg", math.degrees(_number(k + "backlash_step_deg",
-                     self.backlash_step)), 0.001, 1.0, unit="deg")
+        _check_range(
+            k + "backlash_threshold_um",
+            _number(k + "backlash_threshold_um", self.backlash_threshold) * 1e3,
+            0.0,
+            100.0,
+            lo_open=True,
+            unit="um",
+        )
+        _check_range(
+            k + "backlash_step_deg",
+            math.degrees(_number(k + "backlash_step_deg", self.backlash_step)),
+            0.001,
+            1.0,
+            unit="deg",
+        )
         _check_range(k + "flank_samples", self.flank_samples, 16, 2000, integer=True)
         if self.planar_reference_section is not None:
-            _check_range(k + "planar_reference_section", self.planar_reference_section, 1, 101,
-                         integer=True)
+            _check_range(
+                k + "planar_reference_section", self.planar_reference_section, 1, 101, integer=True
+            )
 
 
 @dataclass(frozen=True)
@@ -483,17 +605,25 @@ class DesignParams:
     notes: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
-        if (self.analysis.planar_reference_section is not None
-                and self.analysis.planar_reference_section > self.cup.section_count):
-            raise InputError("analysis.planar_reference_section",
-                             f"got {self.analysis.planar_reference_section}; valid range is "
-                             f"[1, {self.cup.section_count}] (cup.section_count)")
+        if (
+            self.analysis.planar_reference_section is not None
+            and self.analysis.planar_reference_section > self.cup.section_count
+        ):
+            raise InputError(
+                "analysis.planar_reference_section",
+                f"got {self.analysis.planar_reference_section}; valid range is "
+                f"[1, {self.cup.section_count}] (cup.section_count)",
+            )
         g = self.gear.geometry
         if g.form_radius >= g.ra1:
-            raise InputError("gear.flexspline_form_radius_mm",
-                             f"active flank start {g.form_radius:.4f} mm is not below the FS tip "
-                             f"radius {g.ra1:.4f} mm")
+            raise InputError(
+                "gear.flexspline_form_radius_mm",
+                f"active flank start {g.form_radius:.4f} mm is not below the FS tip "
+                f"radius {g.ra1:.4f} mm",
+            )
         if g.neutral_radius >= g.rf1:
-            raise InputError("gear.neutral_radius_mm",
-                             f"got {g.neutral_radius:.4f} mm; the neutral line must lie below the FS "
-                             f"root circle rf1 = {g.rf1:.4f} mm (inside the rim)")
+            raise InputError(
+                "gear.neutral_radius_mm",
+                f"got {g.neutral_radius:.4f} mm; the neutral line must lie below the FS "
+                f"root circle rf1 = {g.rf1:.4f} mm (inside the rim)",
+            )

@@ -18,7 +18,7 @@ from .design import design, fs_flanks, section_curve
 from .fitting.involute_fit import fit_involute_flank
 from .geometry.involute import cs_space_half_angle
 from .io.config import load_preset
-from .kinematics.motion import tooth_to_cs, wg_angle
+from .kinematics.motion import wg_angle
 from .kinematics.neutral_curve import NeutralCurve, RigidCircle
 from .kinematics.shapes import FourRollerShape, four_roller_series
 from .params import DesignParams, GearGeometry
@@ -50,8 +50,9 @@ def rigid_pair_case(params: DesignParams) -> tuple[float, float, GearGeometry]:
     g = params.gear.geometry
     curve = RigidCircle(g.neutral_radius, g.module * (g.z2 - g.z1) / 2.0)
     fl = fs_flanks(g, g.form_radius)[1]
-    env = solve_envelope(curve, fl, fl.samples(201), g.z1, g.z2, binding_base_radius=g.rb2,
-                         waves=g.wave_count)
+    env = solve_envelope(
+        curve, fl, fl.samples(201), g.z1, g.z2, binding_base_radius=g.rb2, waves=g.wave_count
+    )
     fit = fit_involute_flank(env.radius, env.angle, g.pressure_angle, g.rb2)
     x2 = g.x2_from_space_width(2 * g.r2 * fit.theta2)
     exact = g.s1 / (2 * g.r2)
@@ -60,8 +61,14 @@ def rigid_pair_case(params: DesignParams) -> tuple[float, float, GearGeometry]:
     return abs(x2 - g.x1), dist, g
 
 
-def swept_boundary(curve: NeutralCurve, g: GearGeometry, radii: FloatArray, t_guess: FloatArray,
-                   phi: FloatArray, side: int = 1) -> FloatArray:
+def swept_boundary(
+    curve: NeutralCurve,
+    g: GearGeometry,
+    radii: FloatArray,
+    t_guess: FloatArray,
+    phi: FloatArray,
+    side: int = 1,
+) -> FloatArray:
     """Brute force: the largest angle (towards ``side``) that the FS flank reaches at each
     radius over the sampled tooth positions ``phi`` -- the boundary of the swept region.
 
@@ -95,12 +102,15 @@ def swept_boundary(curve: NeutralCurve, g: GearGeometry, radii: FloatArray, t_gu
 
 def _case_rigid() -> list[CaseResult]:
     dx2, dist, _ = rigid_pair_case(load_preset("seed-L80"))
-    return [CaseResult("rigid pair: |x2 - x1|", dx2, 1e-9, "1"),
-            CaseResult("rigid pair: envelope to involute x2 = x1", dist * 1e3, 1e-4, "um")]
+    return [
+        CaseResult("rigid pair: |x2 - x1|", dx2, 1e-9, "1"),
+        CaseResult("rigid pair: envelope to involute x2 = x1", dist * 1e3, 1e-4, "um"),
+    ]
 
 
-def envelope_vs_brute_force(preset: str = "seed-L80", section: int = 5, positions: int = 20000
-                            ) -> tuple[float, int]:
+def envelope_vs_brute_force(
+    preset: str = "seed-L80", section: int = 5, positions: int = 20000
+) -> tuple[float, int]:
     """Max |envelope - swept boundary| (mm) on the active CS flank, and the point count."""
     p = load_preset(preset)
     r = design(p)
@@ -119,8 +129,15 @@ def envelope_vs_brute_force(preset: str = "seed-L80", section: int = 5, position
 
 def _case_brute() -> list[CaseResult]:
     dev, n = envelope_vs_brute_force()
-    return [CaseResult("envelope vs swept boundary (20000 positions), seed-L80 section 5",
-                       dev * 1e3, 0.01, "um", f"{n} points on the active CS flank")]
+    return [
+        CaseResult(
+            "envelope vs swept boundary (20000 positions), seed-L80 section 5",
+            dev * 1e3,
+            0.01,
+            "um",
+            f"{n} points on the active CS flank",
+        )
+    ]
 
 
 def _case_four_roller() -> list[CaseResult]:
@@ -130,13 +147,24 @@ def _case_four_roller() -> list[CaseResult]:
     series = four_roller_series(phi, beta)
     ref = {0: 1.0, 30: 0.5691, 45: 0.0390, 90: -1.0879}
     worst = max(abs(float(FourRollerShape(beta).value(np.radians(a))) - v) for a, v in ref.items())
-    return [CaseResult("four-roller closed form vs Fourier series", float(np.max(np.abs(closed - series))),
-                       1e-6, "1", "series truncated at n = 8000 (error ~ n^-3)"),
-            CaseResult("four-roller beta = 30 deg vs THEORY table (0/30/45/90 deg)", worst, 5e-5, "1")]
+    return [
+        CaseResult(
+            "four-roller closed form vs Fourier series",
+            float(np.max(np.abs(closed - series))),
+            1e-6,
+            "1",
+            "series truncated at n = 8000 (error ~ n^-3)",
+        ),
+        CaseResult("four-roller beta = 30 deg vs THEORY table (0/30/45/90 deg)", worst, 5e-5, "1"),
+    ]
 
 
-_PAPER = {("seed-L80", 1): (1.0786, 1.9013), ("seed-L80", 5): (1.0659, 1.8790),
-          ("seed-L80", 9): (1.0551, 1.8600), ("seed-L50", 1): (1.0873, 1.9167)}
+_PAPER = {
+    ("seed-L80", 1): (1.0786, 1.9013),
+    ("seed-L80", 5): (1.0659, 1.8790),
+    ("seed-L80", 9): (1.0551, 1.8600),
+    ("seed-L50", 1): (1.0873, 1.9167),
+}
 
 
 def _case_paper() -> list[CaseResult]:
@@ -146,10 +174,22 @@ def _case_paper() -> list[CaseResult]:
         if preset not in cache:
             cache[preset] = design(load_preset(preset))
         s = cache[preset].section(sec)
-        out.append(CaseResult(f"{preset} section {sec}: theta2 vs paper {th} deg",
-                              math.degrees(s.theta2) - th, 0.0007, "deg"))
-        out.append(CaseResult(f"{preset} section {sec}: space width vs paper {e2} mm",
-                              (s.space_width - e2) * 1e3, 1.5, "um"))
+        out.append(
+            CaseResult(
+                f"{preset} section {sec}: theta2 vs paper {th} deg",
+                math.degrees(s.theta2) - th,
+                0.0007,
+                "deg",
+            )
+        )
+        out.append(
+            CaseResult(
+                f"{preset} section {sec}: space width vs paper {e2} mm",
+                (s.space_width - e2) * 1e3,
+                1.5,
+                "um",
+            )
+        )
     return out
 
 

@@ -31,7 +31,10 @@ __all__ = ["CircularSplineProfile", "backlash_curves", "intervals_where", "engag
 
 @dataclass(frozen=True)
 class CircularSplineProfile:
-    """An involute CS tooth space (one section): half angles per flank and tip / root radii (mm, rad)."""
+    """An involute CS tooth space of one section: half angles per flank, tip / root radii.
+
+    Lengths in mm, angles in rad.
+    """
 
     theta2_right: float
     theta2_left: float
@@ -49,8 +52,15 @@ class CircularSplineProfile:
         return self.theta2(side) + float(inv(self.pressure_angle)) - (t - np.arctan(t))
 
 
-def backlash_curves(curve: NeutralCurve, flank: InvoluteFlank, phi: FloatArray, z1: int, z2: int,
-                    profiles: list[CircularSplineProfile], samples: int) -> FloatArray:
+def backlash_curves(
+    curve: NeutralCurve,
+    flank: InvoluteFlank,
+    phi: FloatArray,
+    z1: int,
+    z2: int,
+    profiles: list[CircularSplineProfile],
+    samples: int,
+) -> FloatArray:
     """Backlash j(phi) of one flank against several CS profiles.
 
     Parameters
@@ -77,8 +87,9 @@ def backlash_curves(curve: NeutralCurve, flank: InvoluteFlank, phi: FloatArray, 
     if not np.any(live):
         return out
     idx = np.nonzero(live)[0]
-    fr = type(frame)(frame.point[idx], frame.d_point[idx], frame.normal_angle[idx],
-                     frame.d_normal_angle[idx])
+    fr = type(frame)(
+        frame.point[idx], frame.d_point[idx], frame.normal_angle[idx], frame.d_normal_angle[idx]
+    )
     x = tooth_to_cs(fr, phi_h[idx], flank.points(t))  # (k, m, 2)
     r = np.hypot(x[..., 0], x[..., 1])
     zeta = np.arctan2(x[..., 0], x[..., 1])
@@ -140,8 +151,9 @@ def intervals_where(mask: np.ndarray, phi: FloatArray) -> list[tuple[float, floa
     return [(float(phi[a]), float(phi[b])) for a, b in zip(starts, ends, strict=True)]
 
 
-def engaged_pairs(meshing: np.ndarray, phi: FloatArray, z1: int, waves: int,
-                  offsets: FloatArray) -> np.ndarray:
+def engaged_pairs(
+    meshing: np.ndarray, phi: FloatArray, z1: int, waves: int, offsets: FloatArray
+) -> np.ndarray:
     """Number of tooth pairs meshing at each reference offset, over all waves.
 
     ``meshing`` is a boolean (n,) array over ``phi`` (one wave period, uniform step); the teeth

@@ -31,7 +31,8 @@ __all__ = ["Flank", "EnvelopeResult", "solve_envelope"]
 class Flank(Protocol):
     """A tooth flank in the tooth frame S1: ``points(t)``, ``tangents(t)`` as (n, 2)."""
 
-    side: int
+    @property
+    def side(self) -> int: ...
 
     def points(self, t: FloatArray) -> FloatArray: ...
 
@@ -72,9 +73,17 @@ class EnvelopeResult:
         return np.arctan2(self.points[:, 0], self.points[:, 1])
 
 
-def solve_envelope(curve: NeutralCurve, flank: Flank, t: FloatArray, z1: int, z2: int,
-                   *, binding_base_radius: float, waves: int = 2,
-                   tolerances: Tolerances = DEFAULT_TOLERANCES) -> EnvelopeResult:
+def solve_envelope(
+    curve: NeutralCurve,
+    flank: Flank,
+    t: FloatArray,
+    z1: int,
+    z2: int,
+    *,
+    binding_base_radius: float,
+    waves: int = 2,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> EnvelopeResult:
     """Solve the equation of meshing for flank parameters ``t``.
 
     Parameters
@@ -102,13 +111,16 @@ def solve_envelope(curve: NeutralCurve, flank: Flank, t: FloatArray, z1: int, z2
     sign = np.sign(f)
     i_t, j = np.nonzero(sign[:, :-1] * sign[:, 1:] < 0)
     if i_t.size == 0:
-        raise DesignError("no conjugate contact: the equation of meshing has no root over the "
-                          "half-wave; increase the deformation (wave_generator."
-                          "deformation_coefficient) or check the tooth data")
+        raise DesignError(
+            "no conjugate contact: the equation of meshing has no root over the "
+            "half-wave; increase the deformation (wave_generator."
+            "deformation_coefficient) or check the tooth data"
+        )
     pt, ptt = p[i_t], p_t[i_t]
 
-    def func(x: FloatArray, px: FloatArray, py: FloatArray, ax: FloatArray, ay: FloatArray
-             ) -> FloatArray:
+    def func(
+        x: FloatArray, px: FloatArray, py: FloatArray, ax: FloatArray, ay: FloatArray
+    ) -> FloatArray:
         shape = x.shape
         fr = curve.frame(x.ravel())
         pp = np.stack([np.broadcast_to(px, shape).ravel(), np.broadcast_to(py, shape).ravel()], -1)
@@ -116,7 +128,9 @@ def solve_envelope(curve: NeutralCurve, flank: Flank, t: FloatArray, z1: int, z2
         return meshing_function(fr, k, pp, aa, outer=False).reshape(shape)
 
     res = elementwise.find_root(
-        func, (grid[j], grid[j + 1]), args=(pt[:, 0], pt[:, 1], ptt[:, 0], ptt[:, 1]),
+        func,
+        (grid[j], grid[j + 1]),
+        args=(pt[:, 0], pt[:, 1], ptt[:, 0], ptt[:, 1]),
         tolerances={"xatol": tolerances.meshing_root_xtol, "xrtol": 4 * np.finfo(float).eps},
     )
     roots = np.asarray(res.x, dtype=float)

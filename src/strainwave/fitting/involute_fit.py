@@ -26,8 +26,9 @@ from ..params import FitMethod
 __all__ = ["FlankFit", "fit_involute_flank", "needed_half_angle"]
 
 
-def needed_half_angle(radius: FloatArray, angle: FloatArray, pressure_angle: float,
-                      base_radius: float) -> FloatArray:
+def needed_half_angle(
+    radius: FloatArray, angle: FloatArray, pressure_angle: float, base_radius: float
+) -> FloatArray:
     """Half angle theta2 an involute space needs to pass exactly through each point (rad)."""
     t = roll_angle(radius, base_radius)
     return np.asarray(angle) - float(inv(pressure_angle)) + (t - np.arctan(t))
@@ -52,8 +53,13 @@ class FlankFit:
     touch_radius: float
 
 
-def fit_involute_flank(radius: FloatArray, angle: FloatArray, pressure_angle: float,
-                       base_radius: float, method: FitMethod = FitMethod.UNILATERAL) -> FlankFit:
+def fit_involute_flank(
+    radius: FloatArray,
+    angle: FloatArray,
+    pressure_angle: float,
+    base_radius: float,
+    method: FitMethod = FitMethod.UNILATERAL,
+) -> FlankFit:
     """Fit theta2 to conjugate points (radius, angle from the space axis on the flank's side).
 
     Raises
@@ -64,9 +70,11 @@ def fit_involute_flank(radius: FloatArray, angle: FloatArray, pressure_angle: fl
     radius = np.asarray(radius, dtype=float)
     angle = np.asarray(angle, dtype=float)
     if radius.size < 3:
-        raise DesignError(f"only {radius.size} conjugate points on the active flank: no "
-                          "conjugate contact to fit; increase the deformation "
-                          "(wave_generator.deformation_coefficient) or the tooth height")
+        raise DesignError(
+            f"only {radius.size} conjugate points on the active flank: no "
+            "conjugate contact to fit; increase the deformation "
+            "(wave_generator.deformation_coefficient) or the tooth height"
+        )
     need = needed_half_angle(radius, angle, pressure_angle, base_radius)
     if method is FitMethod.UNILATERAL:
         theta2 = float(np.max(need))
@@ -80,5 +88,11 @@ def fit_involute_flank(radius: FloatArray, angle: FloatArray, pressure_angle: fl
         theta2 = float(np.sum(w * nd) / np.sum(w)) if np.sum(w) > 0 else float(np.mean(nd))
     dev = base_radius * (theta2 - need)
     i = int(np.argmin(dev))
-    return FlankFit(theta2, radius, dev, float(np.max(np.abs(dev))),
-                    float(np.sqrt(np.mean(dev * dev))), float(radius[i]))
+    return FlankFit(
+        theta2,
+        radius,
+        dev,
+        float(np.max(np.abs(dev))),
+        float(np.sqrt(np.mean(dev * dev))),
+        float(radius[i]),
+    )

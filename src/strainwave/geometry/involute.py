@@ -30,13 +30,16 @@ def roll_angle(radius: FloatArray | float, base_radius: float) -> FloatArray:
     """Roll angle t of the involute point at ``radius``: ``t = sqrt((r / r_b)^2 - 1)``."""
     r = np.asarray(radius, dtype=float)
     if np.any(r < base_radius):
-        raise GeometryError(f"radius {float(np.min(r)):.6f} mm lies inside the base circle "
-                            f"{base_radius:.6f} mm: no involute there")
+        raise GeometryError(
+            f"radius {float(np.min(r)):.6f} mm lies inside the base circle "
+            f"{base_radius:.6f} mm: no involute there"
+        )
     return np.sqrt((r / base_radius) ** 2 - 1.0)
 
 
-def cs_space_half_angle(radius: FloatArray, theta2: float, pressure_angle: float,
-                        base_radius: float) -> FloatArray:
+def cs_space_half_angle(
+    radius: FloatArray, theta2: float, pressure_angle: float, base_radius: float
+) -> FloatArray:
     """Half angle of an internal-involute tooth space at ``radius`` (THEORY 3.1).
 
     ``eta(r) = theta2 + inv a0 - inv a_r`` with ``a_r = arccos(r_b2 / r)``; theta2 is the half
@@ -71,17 +74,32 @@ class InvoluteFlank:
     side: int = 1
 
     @classmethod
-    def between_radii(cls, base_radius: float, half_angle: float, pressure_angle: float,
-                      neutral_radius: float, r_lo: float, r_hi: float, side: int = 1
-                      ) -> InvoluteFlank:
+    def between_radii(
+        cls,
+        base_radius: float,
+        half_angle: float,
+        pressure_angle: float,
+        neutral_radius: float,
+        r_lo: float,
+        r_hi: float,
+        side: int = 1,
+    ) -> InvoluteFlank:
         """The flank between radii ``r_lo`` and ``r_hi`` (mm) about the FS centre."""
         t = roll_angle(np.array([r_lo, r_hi]), base_radius)
-        return cls(base_radius, half_angle, pressure_angle, neutral_radius,
-                   float(t[0]), float(t[1]), side)
+        return cls(
+            base_radius, half_angle, pressure_angle, neutral_radius, float(t[0]), float(t[1]), side
+        )
 
     def mirrored(self) -> InvoluteFlank:
-        return InvoluteFlank(self.base_radius, self.half_angle, self.pressure_angle,
-                             self.neutral_radius, self.t_min, self.t_max, -self.side)
+        return InvoluteFlank(
+            self.base_radius,
+            self.half_angle,
+            self.pressure_angle,
+            self.neutral_radius,
+            self.t_min,
+            self.t_max,
+            -self.side,
+        )
 
     def polar(self, t: FloatArray) -> tuple[FloatArray, FloatArray]:
         """(radius about the FS centre, angle from the tooth axis towards the flank side)."""
@@ -101,8 +119,13 @@ class InvoluteFlank:
         r, a = self.polar(t)
         dr = self.base_radius * t / np.sqrt(1.0 + t * t)
         da = -(t * t) / (1.0 + t * t)
-        return np.stack([self.side * (dr * np.sin(a) + r * np.cos(a) * da),
-                         dr * np.cos(a) - r * np.sin(a) * da], axis=-1)
+        return np.stack(
+            [
+                self.side * (dr * np.sin(a) + r * np.cos(a) * da),
+                dr * np.cos(a) - r * np.sin(a) * da,
+            ],
+            axis=-1,
+        )
 
     def samples(self, n: int) -> FloatArray:
         """n flank parameters, denser near the tip (where the contact ends), as ``(n,)``."""
@@ -111,12 +134,13 @@ class InvoluteFlank:
         return self.t_min + (self.t_max - self.t_min) * s
 
 
-def seed_involute(u: FloatArray, r1: float, theta1: float, pressure_angle: float,
-                  neutral_radius: float) -> FloatArray:
+def seed_involute(
+    u: FloatArray, r1: float, theta1: float, pressure_angle: float, neutral_radius: float
+) -> FloatArray:
     """The seed's FS right-flank equations (THEORY 3.1), for cross-checking only::
 
-        x = r1 [-sin(u - th1) + u cos a0 cos(u - th1 + a0)]
-        y = r1 [ cos(u - th1) + u cos a0 sin(u - th1 + a0)] - r_m
+    x = r1 [-sin(u - th1) + u cos a0 cos(u - th1 + a0)]
+    y = r1 [ cos(u - th1) + u cos a0 sin(u - th1 + a0)] - r_m
     """
     u = np.asarray(u, dtype=float)
     ca = math.cos(pressure_angle)

@@ -18,8 +18,14 @@ from typing import Any
 from ..errors import InputError
 from ..params import AnalysisParams, CupParams, DesignParams, GearParams, WaveGeneratorParams
 
-__all__ = ["load_config", "loads_config", "load_preset", "preset_names", "preset_text",
-           "params_from_dict"]
+__all__ = [
+    "load_config",
+    "loads_config",
+    "load_preset",
+    "preset_names",
+    "preset_text",
+    "params_from_dict",
+]
 
 Conv = Callable[[Any], Any]
 

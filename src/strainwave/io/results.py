@@ -37,7 +37,9 @@ def _flank(fa: FlankAnalysis) -> dict[str, Any]:
         "mesh_intervals_deg": [_iv(i) for i in fa.mesh_intervals],
         "interference_intervals_deg": [_iv(i) for i in fa.interference_intervals],
         "min_backlash_um": _um(fa.min_backlash),
-        "min_backlash_phi_deg": _deg(fa.min_backlash_phi) if math.isfinite(fa.min_backlash_phi) else None,
+        "min_backlash_phi_deg": _deg(fa.min_backlash_phi)
+        if math.isfinite(fa.min_backlash_phi)
+        else None,
     }
 
 
@@ -79,9 +81,9 @@ def result_to_dict(r: DesignResult) -> dict[str, Any]:
         "name": p.name,
         "notes": list(p.notes),
         "conventions": {
-            "angles": "phi: material angle of the FS tooth from the WG major axis (deg), THEORY 1.7",
+            "angles": "phi: material angle of the FS tooth from the WG major axis, deg",
             "backlash": "signed normal clearance FS flank -> CS flank, um; < 0 is interference",
-            "flank": "top-level section fields are the right flank (x > 0 side); left_flank mirrors",
+            "flank": "section fields are the right flank (x > 0 side); left_flank mirrors",
             "x2": "standard convention e2 = m (pi/2 + 2 x2 tan a0)",
         },
         "inputs": {
@@ -97,15 +99,23 @@ def result_to_dict(r: DesignResult) -> dict[str, Any]:
             "backlash_step_deg": _deg(p.analysis.backlash_step),
         },
         "flexspline": {
-            "tooth_count": g.z1, "module_mm": g.module,
-            "pressure_angle_deg": _deg(g.pressure_angle), "profile_shift": g.x1,
-            "pitch_radius_mm": g.r1, "base_radius_mm": round(g.rb1, 6),
-            "tip_radius_mm": g.ra1, "root_radius_mm": round(g.rf1, 6),
-            "neutral_radius_mm": g.neutral_radius, "form_radius_mm": round(g.form_radius, 6),
-            "tooth_thickness_mm": round(g.s1, 6), "theta1_deg": _deg(g.theta1),
+            "tooth_count": g.z1,
+            "module_mm": g.module,
+            "pressure_angle_deg": _deg(g.pressure_angle),
+            "profile_shift": g.x1,
+            "pitch_radius_mm": g.r1,
+            "base_radius_mm": round(g.rb1, 6),
+            "tip_radius_mm": g.ra1,
+            "root_radius_mm": round(g.rf1, 6),
+            "neutral_radius_mm": g.neutral_radius,
+            "form_radius_mm": round(g.form_radius, 6),
+            "tooth_thickness_mm": round(g.s1, 6),
+            "theta1_deg": _deg(g.theta1),
         },
         "circular_spline": {
-            "tooth_count": g.z2, "pitch_radius_mm": g.r2, "base_radius_mm": round(g.rb2, 6),
+            "tooth_count": g.z2,
+            "pitch_radius_mm": g.r2,
+            "base_radius_mm": round(g.rb2, 6),
         },
         "sections": [_section(s) for s in r.sections],
         "planar": {
@@ -115,8 +125,14 @@ def result_to_dict(r: DesignResult) -> dict[str, Any]:
             "x2": round(r.planar.x2, 6),
             "tip_radius_mm": round(r.planar.profile.tip_radius, 6),
             "root_radius_mm": round(r.planar.profile.root_radius, 6),
-            "sections": [{"index": s.index, **_flank(s.planar_flanks[1]),
-                          "left_flank": _flank(s.planar_flanks[-1])} for s in r.sections],
+            "sections": [
+                {
+                    "index": s.index,
+                    **_flank(s.planar_flanks[1]),
+                    "left_flank": _flank(s.planar_flanks[-1]),
+                }
+                for s in r.sections
+            ],
         },
         "meshing_zone_deg": {k: _deg(v) for k, v in r.meshing_zone.items()},
         "meshing_zone_left_deg": {k: _deg(v) for k, v in r.meshing_zone_left.items()},

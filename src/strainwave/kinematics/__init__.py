@@ -12,8 +12,20 @@ from .shapes import (
 )
 
 __all__ = [
-    "gear_ratio", "meshing_function", "tooth_to_cs", "tooth_to_cs_pairwise", "wg_angle",
-    "CurveFrame", "ExactCurve", "FirstOrderCurve", "NeutralCurve", "RigidCircle",
-    "Cos2Shape", "FourRollerShape", "ShapeFunction", "TableShape", "four_roller_series",
+    "gear_ratio",
+    "meshing_function",
+    "tooth_to_cs",
+    "tooth_to_cs_pairwise",
+    "wg_angle",
+    "CurveFrame",
+    "ExactCurve",
+    "FirstOrderCurve",
+    "NeutralCurve",
+    "RigidCircle",
+    "Cos2Shape",
+    "FourRollerShape",
+    "ShapeFunction",
+    "TableShape",
+    "four_roller_series",
     "make_shape",
 ]

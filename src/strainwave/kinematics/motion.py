@@ -71,8 +71,9 @@ def _q_terms(frame: CurveFrame, k: float) -> tuple[FloatArray, FloatArray, Float
     return qx, qy, frame.d_normal_angle - k
 
 
-def meshing_function(frame: CurveFrame, k: float, p: FloatArray, p_t: FloatArray,
-                     outer: bool = True) -> FloatArray:
+def meshing_function(
+    frame: CurveFrame, k: float, p: FloatArray, p_t: FloatArray, outer: bool = True
+) -> FloatArray:
     """The equation of meshing f(t, phi) (see the module docstring).
 
     ``outer=True``: ``p, p_t`` are (m, 2) and the frame has n angles -> (m, n).

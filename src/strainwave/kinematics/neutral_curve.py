@@ -66,8 +66,14 @@ class NeutralCurve:
         return length / (2 * math.pi * self.neutral_radius) - 1.0
 
 
-def _polar_frame(rho: FloatArray, drho: FloatArray, psi: FloatArray, dpsi: FloatArray,
-                 nu: FloatArray, dnu: FloatArray) -> CurveFrame:
+def _polar_frame(
+    rho: FloatArray,
+    drho: FloatArray,
+    psi: FloatArray,
+    dpsi: FloatArray,
+    nu: FloatArray,
+    dnu: FloatArray,
+) -> CurveFrame:
     s, c = np.sin(psi), np.cos(psi)
     point = np.stack([rho * s, rho * c], axis=-1)
     d_point = np.stack([drho * s + rho * dpsi * c, drho * c - rho * dpsi * s], axis=-1)
@@ -109,8 +115,14 @@ class ExactCurve(NeutralCurve):
     meshing zone (|phi| < 15 deg) it shifts a tooth by < 0.1 um.  The normal is that of the curve.
     """
 
-    def __init__(self, shape: ShapeFunction, w0: float, neutral_radius: float,
-                 samples: int = 4096, polish_steps: int = 3) -> None:
+    def __init__(
+        self,
+        shape: ShapeFunction,
+        w0: float,
+        neutral_radius: float,
+        samples: int = 4096,
+        polish_steps: int = 3,
+    ) -> None:
         self.shape = shape
         self.w0 = w0
         self.neutral_radius = neutral_radius

@@ -17,8 +17,14 @@ from ..conventions import FloatArray
 from ..errors import InputError
 from ..params import WaveGeneratorParams, WaveGeneratorShape
 
-__all__ = ["ShapeFunction", "Cos2Shape", "FourRollerShape", "TableShape", "make_shape",
-           "four_roller_series"]
+__all__ = [
+    "ShapeFunction",
+    "Cos2Shape",
+    "FourRollerShape",
+    "TableShape",
+    "make_shape",
+    "four_roller_series",
+]
 
 
 class ShapeFunction:
@@ -118,8 +124,14 @@ class FourRollerShape(ShapeFunction):
             return k * (a * np.sin(x) + math.sin(b) * (np.sin(x) - x * np.cos(x))) - x
 
         def f2(x: FloatArray) -> FloatArray:
-            return (k * (math.cos(b) * ((math.pi / 2 - x) * np.sin(x) - 2 * np.cos(x))
-                         - b * math.sin(b) * np.cos(x)) - x)
+            return (
+                k
+                * (
+                    math.cos(b) * ((math.pi / 2 - x) * np.sin(x) - 2 * np.cos(x))
+                    - b * math.sin(b) * np.cos(x)
+                )
+                - x
+            )
 
         i_b = f1(np.asarray(b))
         return np.where(q <= b, f1(q), i_b + f2(q) - f2(np.asarray(b)))
@@ -154,21 +166,27 @@ class TableShape(ShapeFunction):
         values = np.asarray(values, dtype=float)
         period = 2 * math.pi / waves
         if angles[0] < 0 or angles[-1] >= period:
-            raise InputError("wave_generator.table.phi_deg",
-                             f"angles must lie in [0, {math.degrees(period):g}) deg (one wave "
-                             f"period), got [{math.degrees(angles[0]):g}, {math.degrees(angles[-1]):g}]")
+            raise InputError(
+                "wave_generator.table.phi_deg",
+                f"angles must lie in [0, {math.degrees(period):g}) deg (one wave "
+                f"period), got [{math.degrees(angles[0]):g}, {math.degrees(angles[-1]):g}]",
+            )
         x = np.append(angles, angles[0] + period)
         y = np.append(values, values[0])
         spline = CubicSpline(x, y, bc_type="periodic")
         f0 = float(spline(0.0))
         if f0 <= 0:
-            raise InputError("wave_generator.table.w_rel",
-                             f"value at phi = 0 must be positive (the major axis), got {f0:g}")
+            raise InputError(
+                "wave_generator.table.w_rel",
+                f"value at phi = 0 must be positive (the major axis), got {f0:g}",
+            )
         mean = float(spline.integrate(x[0], x[0] + period)) / period / f0
         if abs(mean) > 0.02:
-            raise InputError("wave_generator.table.w_rel",
-                             f"mean of w/w0 over a period is {mean:.4f}; an inextensible neutral "
-                             "line needs a mean of 0 (|mean| <= 0.02); check the data")
+            raise InputError(
+                "wave_generator.table.w_rel",
+                f"mean of w/w0 over a period is {mean:.4f}; an inextensible neutral "
+                "line needs a mean of 0 (|mean| <= 0.02); check the data",
+            )
         y = (y / f0) - mean
         y[-1] = y[0]
         self._spline = CubicSpline(x, y, bc_type="periodic")
