@@ -221,7 +221,8 @@ def write_section_dxf(section: SectionResult, path: Path, *, tooth_count: int) -
     doc = _new_doc()
     msp = doc.modelspace()
     v, _ = space_vertices(section.profile)
-    msp.add_lwpolyline(_rounded(v), format="xyb", close=True, dxfattribs={"layer": "CS_SPACE_FITTED"})
+    msp.add_lwpolyline(_rounded(v), format="xyb", close=True,
+                       dxfattribs={"layer": "CS_SPACE_FITTED"})
     for side, layer in ((1, "CS_CONJUGATE_RIGHT"), (-1, "CS_CONJUGATE_LEFT")):
         e = section.envelope[side]
         pts = e.points[np.argsort(e.radius)]

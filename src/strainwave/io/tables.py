@@ -85,7 +85,8 @@ def section_rows(result: DesignResult) -> list[list[str]]:
         ep = s.engaged_pairs
         rows.append([
             str(s.index), fmt(s.axial_position, 4), fmt(s.w0, 6),
-            fmt(math.degrees(s.profile.theta2_right), 6), fmt(math.degrees(s.profile.theta2_left), 6),
+            fmt(math.degrees(s.profile.theta2_right), 6),
+            fmt(math.degrees(s.profile.theta2_left), 6),
             fmt(s.space_width, 6), fmt(s.x2, 6),
             fmt(s.profile.tip_radius, 6), fmt(s.profile.root_radius, 6),
             fmt(s.fit[1].max_deviation * 1e3, 4), fmt(s.fit[-1].max_deviation * 1e3, 4),
@@ -128,9 +129,9 @@ def write_backlash_map(result: DesignResult, path: Path) -> Path:
     Rows: the material angles ``result.phi`` (deg) and the WG angle of tooth 0 (deg).  Columns
     ``s{k:02d}_{spatial|planar}_{right|left}_um``; ``inf`` where the tooth is disengaged.
     """
+    g = result.geometry
     cols: list[list[str]] = [[fmt(math.degrees(p), 4) for p in result.phi],
-                             [fmt(math.degrees(p), 6)
-                              for p in wg_angle(result.phi, result.geometry.z1, result.geometry.z2)]]
+                             [fmt(math.degrees(p), 6) for p in wg_angle(result.phi, g.z1, g.z2)]]
     header = ["phi_deg", "wg_angle_deg"]
     for s in result.sections:
         for name, flanks in (("spatial", s.flanks), ("planar", s.planar_flanks)):
@@ -174,6 +175,7 @@ def write_engaged_pairs(result: DesignResult, path: Path) -> Path:
     wg = wg_angle(offsets, g.z1, g.z2)
     keys = ["all_spatial", "all_planar"] + [k for k in counts if not k.startswith("all_")]
     header = ["wg_angle_deg", "tooth0_phi_deg"] + [f"{k}_pairs" for k in keys]
-    rows = ([fmt(math.degrees(w), 6), fmt(math.degrees(o), 4)] + [str(int(counts[k][i])) for k in keys]
+    rows = ([fmt(math.degrees(w), 6), fmt(math.degrees(o), 4)]
+            + [str(int(counts[k][i])) for k in keys]
             for i, (w, o) in enumerate(zip(wg, offsets, strict=True)))
     return write_csv(path, header, rows)

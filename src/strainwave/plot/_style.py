@@ -103,7 +103,7 @@ def backlash_cmap() -> ListedColormap:
     return cmap
 
 
-def backlash_norm(result) -> SymLogNorm:  # type: ignore[no-untyped-def]
+def backlash_norm(result) -> SymLogNorm:
     """One symmetric log scale (um) for every backlash colour plot of a design.
 
     Linear inside +-threshold, logarithmic outside, limits the next power of ten above the
@@ -122,11 +122,11 @@ def backlash_norm(result) -> SymLogNorm:  # type: ignore[no-untyped-def]
     return SymLogNorm(linthresh=thr_um, linscale=0.5, vmin=-vmax, vmax=vmax, base=10)
 
 
-def phi_deg(result) -> np.ndarray:  # type: ignore[no-untyped-def]
+def phi_deg(result) -> np.ndarray:
     """The material angles of a design in degrees."""
     return np.degrees(result.phi)
 
 
-def section_label(section) -> str:  # type: ignore[no-untyped-def]
+def section_label(section) -> str:
     """``S3  l = 77.92 mm``."""
     return f"S{section.index}  l = {section.axial_position:.2f} mm"

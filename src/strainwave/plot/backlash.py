@@ -16,16 +16,16 @@ from matplotlib.patches import Patch, Rectangle
 from ._style import COLORS, backlash_cmap, backlash_norm, new_axes, phi_deg, section_label, styled
 
 __all__ = ["plot_backlash_map", "plot_backlash_curve", "plot_meshing_intervals",
-           "engaged_phi_range", "flanks_mirror_symmetric", "mesh_phi_range"]
+           "engaged_phi_range", "flanks_mirror_symmetric", "mesh_phi_range", "core_phi_range"]
 
 
-def _flanks(section, design: str) -> dict:  # type: ignore[no-untyped-def]
+def _flanks(section, design: str) -> dict:
     if design not in ("spatial", "planar"):
         raise ValueError(f"design must be 'spatial' or 'planar', got {design!r}")
     return section.flanks if design == "spatial" else section.planar_flanks
 
 
-def engaged_phi_range(result) -> tuple[float, float]:  # type: ignore[no-untyped-def]
+def engaged_phi_range(result) -> tuple[float, float]:
     """(lo, hi) deg of phi where any section engages on either design and flank."""
     phi = phi_deg(result)
     lo, hi = math.inf, -math.inf
@@ -40,7 +40,7 @@ def engaged_phi_range(result) -> tuple[float, float]:  # type: ignore[no-untyped
     return float(lo), float(hi)
 
 
-def mesh_phi_range(result, side: int = 1) -> tuple[float, float]:  # type: ignore[no-untyped-def]
+def mesh_phi_range(result, side: int = 1) -> tuple[float, float]:
     """(lo, hi) deg covering every meshing and interference interval of ``side`` (both designs)."""
     ivs = []
     for s in result.sections:
@@ -51,7 +51,25 @@ def mesh_phi_range(result, side: int = 1) -> tuple[float, float]:  # type: ignor
     return (math.degrees(min(a for a, _ in ivs)), math.degrees(max(b for _, b in ivs)))
 
 
-def flanks_mirror_symmetric(result, tol: float = 1e-6) -> bool:  # type: ignore[no-untyped-def]
+def core_phi_range(result, side: int = 1) -> tuple[float, float]:
+    """(lo, hi) deg of the main contact zone: the meshing intervals of both designs and the
+    interference intervals that overlap them widened by their own length (an interference run
+    far from the zone, e.g. at disengagement, is left out)."""
+    mesh = [iv for s in result.sections for fl in (s.flanks, s.planar_flanks)
+            for iv in fl[side].mesh_intervals]
+    if not mesh:
+        return mesh_phi_range(result, side)
+    lo, hi = min(a for a, _ in mesh), max(b for _, b in mesh)
+    w = hi - lo
+    for s in result.sections:
+        for fl in (s.flanks, s.planar_flanks):
+            for a, b in fl[side].interference_intervals:
+                if b >= lo - w and a <= hi + w:
+                    lo, hi = min(lo, a), max(hi, b)
+    return math.degrees(lo), math.degrees(hi)
+
+
+def flanks_mirror_symmetric(result, tol: float = 1e-6) -> bool:
     """True when the left flank's backlash is the right flank's mirrored in phi (to ``tol`` mm).
 
     ``phi`` runs over ``[-pi/waves, pi/waves)``, so ``phi[i] -> -phi[i]`` maps index i >= 1 to
@@ -67,7 +85,7 @@ def flanks_mirror_symmetric(result, tol: float = 1e-6) -> bool:  # type: ignore[
     return True
 
 
-def _section_edges(result) -> tuple[np.ndarray, np.ndarray]:  # type: ignore[no-untyped-def]
+def _section_edges(result) -> tuple[np.ndarray, np.ndarray]:
     """Axial positions (mm) of the sections and the band edges between them."""
     pos = np.array([s.axial_position for s in result.sections])
     order = np.argsort(pos)
@@ -79,7 +97,7 @@ def _section_edges(result) -> tuple[np.ndarray, np.ndarray]:  # type: ignore[no-
 
 
 @styled
-def plot_backlash_map(result, ax: Axes | None = None, *, design: str = "spatial",  # type: ignore[no-untyped-def]
+def plot_backlash_map(result, ax: Axes | None = None, *, design: str = "spatial",
                       side: int = 1, norm=None, xlim: tuple[float, float] | None = None,
                       legend: bool = True) -> Axes:
     """Signed backlash (um) of one flank over phi (x) and the axial position (y).
@@ -111,7 +129,11 @@ def plot_backlash_map(result, ax: Axes | None = None, *, design: str = "spatial"
                                    h, facecolor="none", edgecolor="black", hatch="////",
                                    linewidth=0.6))
     ax.set_ylim(y_edges[0], y_edges[-1])
-    ax.set_xlim(*(xlim or engaged_phi_range(result)))
+    if xlim is None:
+        lo, hi = engaged_phi_range(result)
+        pad = 0.04 * (hi - lo)
+        xlim = (max(lo - pad, float(phi[0])), min(hi + pad, float(phi[-1])))
+    ax.set_xlim(*xlim)
     ax.set_yticks(pos)
     ax.set_yticklabels([f"{p:.2f}" for p in pos])
     ax.grid(False)
@@ -135,7 +157,7 @@ def plot_backlash_map(result, ax: Axes | None = None, *, design: str = "spatial"
 
 
 @styled
-def plot_backlash_curve(result, section_index: int, ax: Axes | None = None, *,  # type: ignore[no-untyped-def]
+def plot_backlash_curve(result, section_index: int, ax: Axes | None = None, *,
                         side: int = 1, xlim: tuple[float, float] | None = None,
                         ylim: tuple[float, float] | None = None, legend: bool = True) -> Axes:
     """Backlash (um) against phi of one section, spatial and planar, meshing intervals shaded."""
@@ -153,7 +175,7 @@ def plot_backlash_curve(result, section_index: int, ax: Axes | None = None, *,  
                        label=f"{design} meshing" if n == 0 else None)
     ax.axhline(0.0, color="black", linewidth=0.6)
     ax.axhspan(-thr, thr, color="0.6", alpha=0.25, linewidth=0)
-    ax.set_xlim(*(xlim or mesh_phi_range(result, side)))
+    ax.set_xlim(*(xlim or core_phi_range(result, side)))
     if ylim:
         ax.set_ylim(*ylim)
     ax.set_title(section_label(s))
@@ -165,7 +187,7 @@ def plot_backlash_curve(result, section_index: int, ax: Axes | None = None, *,  
 
 
 @styled
-def plot_meshing_intervals(result, ax: Axes | None = None, *, side: int = 1) -> Axes:  # type: ignore[no-untyped-def]
+def plot_meshing_intervals(result, ax: Axes | None = None, *, side: int = 1) -> Axes:
     """Meshing intervals per section as horizontal bars, spatial against planar.
 
     Per section two bars: spatial (upper) and planar (lower); hatched bars are interference
@@ -179,7 +201,8 @@ def plot_meshing_intervals(result, ax: Axes | None = None, *, side: int = 1) -> 
             y = s.index + dy - h / 2
             bars = [(math.degrees(lo), math.degrees(hi - lo)) for lo, hi in fl.mesh_intervals]
             ax.broken_barh(bars, (y, h), facecolor=COLORS[design], edgecolor="none")
-            bad = [(math.degrees(lo), math.degrees(hi - lo)) for lo, hi in fl.interference_intervals]
+            bad = [(math.degrees(lo), math.degrees(hi - lo))
+                   for lo, hi in fl.interference_intervals]
             if bad:
                 ax.broken_barh(bad, (y, h), facecolor="none", edgecolor=COLORS["interference"],
                                hatch="////", linewidth=0.6)
