@@ -285,6 +285,9 @@ def main(argv: list[str] | None = None) -> int:
     except StrainwaveError as exc:
         print(f"strainwave: error: {exc}", file=sys.stderr)
         return EXIT_FAIL
+    except BrokenPipeError:
+        sys.stderr.close()  # the reader (e.g. `head`) went away: not an error of ours
+        return 0
     except KeyboardInterrupt:
         print("strainwave: interrupted", file=sys.stderr)
         return 130
