@@ -8,13 +8,13 @@ loft keeps exactly one face per edge (CAD-NOTES).
 
 from __future__ import annotations
 
-import math
 import os
 import pathlib
 import tempfile
 from collections.abc import Sequence
 
 import numpy as np
+from OCP.Bnd import Bnd_Box
 from OCP.BRep import BRep_Builder
 from OCP.BRepAlgoAPI import BRepAlgoAPI_Common, BRepAlgoAPI_Section
 from OCP.BRepBndLib import BRepBndLib
@@ -31,7 +31,6 @@ from OCP.BRepGProp import BRepGProp
 from OCP.BRepLib import BRepLib
 from OCP.BRepMesh import BRepMesh_IncrementalMesh
 from OCP.BRepOffsetAPI import BRepOffsetAPI_ThruSections
-from OCP.Bnd import Bnd_Box
 from OCP.collections import HArray1_double, HArray1_gp_Pnt
 from OCP.GC import GC_MakeArcOfCircle
 from OCP.GeomAPI import GeomAPI_Interpolate
@@ -50,7 +49,8 @@ from .profiles import EdgeSpec
 
 __all__ = ["VOLUME_TOLERANCE", "edge", "wire", "loft_shell", "planar_face", "sew_solid",
            "volume", "bbox", "is_valid", "count", "solids", "rotate_z", "write_step",
-           "read_step", "mesh", "common", "section_edges", "compound"]
+           "read_step", "mesh", "common", "section_edges", "compound", "quiet_stdout",
+           "atomic_path"]
 
 #: Relative error bound passed to the adaptive volume integration.  The default (non-adaptive)
 #: integration was 33 % off on many-knot lofts (CAD-NOTES); 1e-6 keeps the integration error
@@ -218,10 +218,28 @@ def compound(shapes: Sequence[TopoDS_Shape]) -> TopoDS_Compound:
 
 
 def atomic_path(path: pathlib.Path) -> pathlib.Path:
-    """A temporary path in the directory of ``path`` (same filesystem, so os.replace is atomic)."""
+    """A temporary path in the directory of ``path`` (same filesystem, so os.replace is atomic),
+    with the permissions of an ordinary new file (umask applied, not mkstemp's 0600)."""
     fd, tmp = tempfile.mkstemp(prefix="." + path.name + ".", suffix=".tmp", dir=path.parent)
     os.close(fd)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)
     return pathlib.Path(tmp)
+
+
+@contextlib.contextmanager
+def quiet_stdout():
+    """Silence the OCCT writers, which print statistics straight to file descriptor 1."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+            yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
 
 
 def write_step(shape: TopoDS_Shape, path: pathlib.Path) -> None:
@@ -229,9 +247,11 @@ def write_step(shape: TopoDS_Shape, path: pathlib.Path) -> None:
     nothing here parses stdout."""
     tmp = atomic_path(path)
     try:
-        w = STEPControl_Writer()
-        w.Transfer(shape, STEPControl_AsIs)
-        if w.Write(str(tmp)) != IFSelect_RetDone:
+        with quiet_stdout():
+            w = STEPControl_Writer()
+            w.Transfer(shape, STEPControl_AsIs)
+            status = w.Write(str(tmp))
+        if status != IFSelect_RetDone:
             raise CadError(f"STEP writer failed for {path.name}")
         os.replace(tmp, path)
     finally:
@@ -241,10 +261,13 @@ def write_step(shape: TopoDS_Shape, path: pathlib.Path) -> None:
 
 def read_step(path: pathlib.Path) -> TopoDS_Shape:
     """Read a STEP file into one shape."""
-    r = STEPControl_Reader()
-    if r.ReadFile(str(path)) != IFSelect_RetDone:
+    with quiet_stdout():
+        r = STEPControl_Reader()
+        status = r.ReadFile(str(path))
+        if status == IFSelect_RetDone:
+            r.TransferRoots()
+    if status != IFSelect_RetDone:
         raise CadError(f"cannot read STEP file {path}")
-    r.TransferRoots()
     return r.OneShape()
 
 

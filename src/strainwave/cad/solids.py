@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from enum import Enum
+from enum import StrEnum
 
 import numpy as np
 
@@ -41,7 +41,7 @@ Progress = Callable[[int, int, str], None]
 BLANK_THICKNESS_MODULES = 3.0
 
 
-class CircularSplineModel(str, Enum):
+class CircularSplineModel(StrEnum):
     """Which CS tooth surface to build."""
 
     SPATIAL = "spatial"  # the fitted profiles of all N sections, smooth loft
