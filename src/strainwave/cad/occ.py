@@ -8,7 +8,9 @@ loft keeps exactly one face per edge (CAD-NOTES).
 
 from __future__ import annotations
 
+import contextlib
 import os
+import sys
 import pathlib
 import tempfile
 from collections.abc import Sequence
