@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import contextlib
 import os
-import sys
 import pathlib
+import sys
 import tempfile
 from collections.abc import Sequence
 
