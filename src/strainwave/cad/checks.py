@@ -266,51 +266,39 @@ def core_backlash(result: DesignResult, section: int, phi: np.ndarray, side: int
                            [prof], result.params.analysis.flank_samples)[0]
 
 
-def _polyline_backlash(result: DesignResult, section: int, phi: np.ndarray, side: int,
-                       cs_flank: np.ndarray, samples: int = 801) -> np.ndarray:
-    """Signed minimum distance (mm) from the FS flank (points in the CS radial band) of the
-    tooth at material angle phi to a CS flank polyline of space 0 (``(n, 2)``, tip -> root);
-    positive = gap.  Same definition as the core's backlash, for an arbitrary CS flank."""
-    from scipy.spatial import cKDTree
-
+def _profile_backlash(result: DesignResult, section: int, phi: np.ndarray, side: int,
+                      cs_flank: np.ndarray, samples: int = 4001) -> np.ndarray:
+    """The core's backlash definition (:mod:`strainwave.analysis.backlash`) for an arbitrary CS
+    flank of space 0 given by points ``(n, 2)`` (tip -> root): ``j = r_b2 min (eta(R) -
+    zeta_FS(R))`` with ``eta(R)`` interpolated in the flank's (radius, angle) rows, over the FS
+    flank points (``samples``, uniform in roll angle) inside the flank's radial band (mm)."""
     geom = result.geometry
-    curve = result.curves[side and section - 1]
+    curve = result.curves[section - 1]
     full = fs_flanks(geom, max(geom.rf1, geom.rb1 * (1 + 1e-12)))[side]
     t = np.linspace(full.t_min, full.t_max, samples)
-    fr = curve.frame(np.asarray(phi, dtype=float))
-    x = tooth_to_cs(fr, wg_angle(phi, geom.z1, geom.z2), full.points(t))  # (k, m, 2)
-    rlo, rhi = np.hypot(*cs_flank[0]), np.hypot(*cs_flank[-1])
-    # dense CS polyline and its outward (into the gap) normal
-    seg = np.linspace(0, 1, 8)[:-1]
-    dense = np.vstack([cs_flank[i] + seg[:, None] * (cs_flank[i + 1] - cs_flank[i])
-                       for i in range(len(cs_flank) - 1)] + [cs_flank[-1:]])
-    tree = cKDTree(dense)
-    out = np.full(len(phi), np.inf)
-    for k in range(len(phi)):
-        p = x[k]
-        centre = math.atan2(*fr.point[k]) + wg_angle(phi[k], geom.z1, geom.z2)
-        space = round(centre * geom.z2 / (2 * math.pi))
-        a = -space * 2 * math.pi / geom.z2
-        c, s_ = math.cos(a), math.sin(a)
-        q = np.stack([p[:, 0] * c + p[:, 1] * s_, -p[:, 0] * s_ + p[:, 1] * c], axis=-1)
-        r = np.hypot(*q.T)
-        q = q[(r >= rlo) & (r <= rhi)]
-        if q.size == 0:
-            continue
-        d, j = tree.query(q)
-        # sign: gap if the FS point is closer to the space axis than the CS flank point
-        ang_q = np.arctan2(q[:, 0], q[:, 1]) * side
-        ang_c = np.arctan2(dense[j, 0], dense[j, 1]) * side
-        out[k] = float(np.min(np.where(ang_q <= ang_c, d, -d)))
-    return out
+    phi = np.asarray(phi, dtype=float)
+    fr = curve.frame(phi)
+    phi_h = wg_angle(phi, geom.z1, geom.z2)
+    x = tooth_to_cs(fr, phi_h, full.points(t))  # (k, m, 2)
+    centre = phi_h + fr.polar_angle
+    space = np.round(centre * geom.z2 / (2 * math.pi))
+    r = np.hypot(x[..., 0], x[..., 1])
+    zeta = (np.arctan2(x[..., 0], x[..., 1]) - (2 * math.pi / geom.z2) * space[:, None]) * side
+    R = np.hypot(cs_flank[:, 0], cs_flank[:, 1])
+    eta = np.arctan2(cs_flank[:, 0], cs_flank[:, 1]) * side
+    inside = (r >= R[0]) & (r <= R[-1])
+    delta = np.interp(r, R, eta) - zeta
+    vals = np.where(inside, delta, np.inf).min(axis=1)
+    return geom.rb2 * vals
 
 
 def ruled_backlash_difference(result: DesignResult, section: int, phi: np.ndarray, side: int
                               ) -> dict[str, np.ndarray]:
     """Backlash of the ruled (two-section) CS minus that of the N-section CS, from the section
-    profiles only (pure numpy).  Both are measured with the same polyline distance, so the
-    difference is free of the method's discretisation; ``spatial_check`` is the polyline
-    backlash of the spatial profile minus the core's value (validates the method)."""
+    profiles only (pure numpy): the ruled section is the point-by-point linear interpolation of
+    the section-1 and section-N flanks (:func:`profiles.ruled_profile_points`); both backlashes
+    use :func:`_profile_backlash`, so the difference is free of its discretisation.
+    ``spatial_check`` = that backlash of the spatial profile minus the core's value."""
     n = len(result.sections)
     s = result.sections[section - 1]
     b = result.params.cup.face_width
@@ -319,7 +307,7 @@ def ruled_backlash_difference(result: DesignResult, section: int, phi: np.ndarra
                                  frac, side)
     R = np.linspace(s.profile.tip_radius, s.profile.root_radius, ruled.shape[0])
     spatial = polar(R, side * s.profile.half_angle(R, side))
-    j_r = _polyline_backlash(result, section, phi, side, ruled)
-    j_s = _polyline_backlash(result, section, phi, side, spatial)
+    j_r = _profile_backlash(result, section, phi, side, ruled)
+    j_s = _profile_backlash(result, section, phi, side, spatial)
     return {"ruled": j_r, "spatial": j_s, "difference": j_r - j_s,
             "spatial_check": j_s - core_backlash(result, section, phi, side)}
