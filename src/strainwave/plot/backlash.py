@@ -165,17 +165,20 @@ def plot_backlash_curve(result, section_index: int, ax: Axes | None = None, *,
     s = result.section(section_index)
     phi = phi_deg(result)
     thr = result.params.analysis.backlash_threshold * 1e3
+    xlim = xlim or core_phi_range(result, side)
+    step = phi[1] - phi[0]
+    view = (phi >= xlim[0] - step) & (phi <= xlim[1] + step)  # draw only what is seen
     for design, style in (("planar", "--"), ("spatial", "-")):
         fl = _flanks(s, design)[side]
         color = COLORS[design]
         j = np.where(np.isfinite(fl.backlash), fl.backlash * 1e3, np.nan)
-        ax.plot(phi, j, style, color=color, linewidth=1.1, label=f"{design} design")
+        ax.plot(phi[view], j[view], style, color=color, linewidth=1.1, label=f"{design} design")
         for n, (lo, hi) in enumerate(fl.mesh_intervals):
             ax.axvspan(math.degrees(lo), math.degrees(hi), color=color, alpha=0.15, linewidth=0,
                        label=f"{design} meshing" if n == 0 else None)
     ax.axhline(0.0, color="black", linewidth=0.6)
     ax.axhspan(-thr, thr, color="0.6", alpha=0.25, linewidth=0)
-    ax.set_xlim(*(xlim or core_phi_range(result, side)))
+    ax.set_xlim(*xlim)
     if ylim:
         ax.set_ylim(*ylim)
     ax.set_title(section_label(s))

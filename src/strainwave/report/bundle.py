@@ -1,0 +1,135 @@
+"""One entry point that writes the deliverables bundle of a design into a results directory.
+
+Order: numerical files first (``tables/``, ``profiles/`` CSV and DXF), then the figures
+(``plots/``), then ``report.html`` and last ``manifest.json`` (which lists every file in the
+directory, including ``results.json`` written before by the caller).  A figure that fails is
+recorded as a warning check (``SW-PLOT-<name>``) and the bundle goes on; a missing optional
+dependency (matplotlib, ezdxf) skips only what needs it, also with a warning check.
+"""
+
+from __future__ import annotations
+
+import traceback
+from collections.abc import Callable
+from pathlib import Path
+
+from ..design import DesignResult
+from ..io import dxf, tables
+from ..io.manifest import strainwave_version, write_manifest
+from .checks import Check, design_checks
+from .html import FigureEntry, render_report
+
+__all__ = ["write_bundle", "profile_paths"]
+
+Progress = Callable[[int, int, str], None]
+
+
+def profile_paths(index: int) -> dict[str, str]:
+    """Relative paths of the profile files of section ``index``."""
+    stem = f"profiles/section_{index:02d}"
+    return {"fitted_csv": f"{stem}_fitted.csv", "conjugate_csv": f"{stem}_conjugate.csv",
+            "dxf": f"{stem}.dxf"}
+
+
+def _middle(result: DesignResult) -> int:
+    return (len(result.sections) + 1) // 2
+
+
+def write_bundle(result: DesignResult, out_dir: Path, *, input_text: str,
+                 progress: Progress | None = None) -> list[Path]:
+    """Write ``plots/``, ``tables/``, ``profiles/``, ``report.html`` and ``manifest.json``.
+
+    Parameters
+    ----------
+    result : the design.
+    out_dir : results directory (created if needed); files already in it (e.g. results.json)
+        are listed in the manifest.
+    input_text : the input (TOML) that produced ``result``; stored in the manifest and report.
+    progress : optional ``(step, total, message)`` callback.
+
+    Returns
+    -------
+    The paths written, manifest last.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = []
+    extra_checks: list[Check] = []
+    n = len(result.sections)
+    total = 4 + n + 8
+    step = 0
+
+    def tick(msg: str) -> None:
+        nonlocal step
+        if progress:
+            progress(step, total, msg)
+        step += 1
+
+    # 1. numerical files
+    tick("tables")
+    written.append(tables.write_section_table(result, out_dir / "tables" / "sections.csv"))
+    written.append(tables.write_backlash_map(result, out_dir / "tables" / "backlash_map.csv"))
+    written.append(tables.write_engaged_pairs(result, out_dir / "tables" / "engaged_pairs.csv"))
+    try:
+        import ezdxf  # noqa: F401
+        have_dxf = True
+    except ImportError as exc:
+        have_dxf = False
+        extra_checks.append(Check("SW-DXF-001", "warning", "DXF files not written",
+                                  f"ezdxf is not installed ({exc}); install strainwave[plot]"))
+    z2 = result.geometry.z2
+    for s in result.sections:
+        tick(f"profiles section {s.index}")
+        p = profile_paths(s.index)
+        written.append(dxf.write_section_profile_csv(s, out_dir / p["fitted_csv"]))
+        written.append(dxf.write_conjugate_csv(s, out_dir / p["conjugate_csv"]))
+        if have_dxf:
+            written.append(dxf.write_section_dxf(s, out_dir / p["dxf"], tooth_count=z2))
+    mid = result.section(_middle(result))
+    tick("CS ring outline")
+    ring = f"profiles/cs_ring_section_{mid.index:02d}"
+    written.append(dxf.write_ring_csv(mid.profile, z2, out_dir / f"{ring}.csv"))
+    if have_dxf:
+        written.append(dxf.write_ring_dxf(mid.profile, z2, out_dir / f"{ring}.dxf"))
+
+    # 2. figures (optional; a failure is a warning, never a lost result)
+    figures: list[FigureEntry] = []
+    try:
+        from ..plot import FIGURES, save_figure
+    except ImportError as exc:
+        extra_checks.append(Check("SW-PLOT-000", "warning", "figures not drawn",
+                                  f"matplotlib is not available ({exc}); install strainwave[plot]"))
+    else:
+        for spec in FIGURES:
+            tick(f"figure {spec.stem}")
+            try:
+                fig = spec.build(result)
+                svg, png = save_figure(fig, out_dir / "plots" / spec.stem)
+            except Exception as exc:  # noqa: BLE001 - any plotting failure must not stop us
+                last = traceback.extract_tb(exc.__traceback__)[-1]
+                msg = f"{type(exc).__name__}: {exc} ({Path(last.filename).name}:{last.lineno})"
+                extra_checks.append(Check(f"SW-PLOT-{spec.stem.upper()}", "warning",
+                                          f"figure '{spec.stem}' failed", msg))
+                figures.append(FigureEntry(spec.stem, spec.title, spec.caption, None, None, msg))
+                for suffix in (".svg", ".png"):  # no half-written figure in the bundle
+                    (out_dir / "plots" / f"{spec.stem}{suffix}").unlink(missing_ok=True)
+            else:
+                written += [svg, png]
+                figures.append(FigureEntry(spec.stem, spec.title, spec.caption, png, svg))
+
+    # 3. report, then 4. the manifest (always, even if the report fails)
+    try:
+        tick("report")
+        checks = design_checks(result) + extra_checks
+        files = sorted({p.relative_to(out_dir).as_posix() for p in out_dir.rglob("*")
+                        if p.is_file()} | {"report.html", "manifest.json"})
+        text = render_report(result, checks=checks, figures=figures, files=files,
+                             input_text=input_text, version=strainwave_version(), base=out_dir)
+        report = out_dir / "report.html"
+        report.write_text(text, encoding="utf-8")
+        written.append(report)
+    finally:
+        tick("manifest")
+        written.append(write_manifest(out_dir, input_text=input_text,
+                                      input_name=result.params.name))
+    return written

@@ -1,0 +1,170 @@
+"""Coded design checks derived from a :class:`~strainwave.design.DesignResult`.
+
+Each check has a stable code, a status (``pass`` / ``warning`` / ``error``) and a one-line
+explanation that names the numbers behind it.  ``error`` means the design as computed does not
+work as intended (e.g. interference of the spatial design); ``warning`` means it works but a
+reader should look (e.g. the planar comparison interferes, a figure could not be drawn).
+
+Codes
+-----
+SW-RC-001..003  radial clearances (tip to root and root to tip on the major axis, tip to tip on
+                the minor axis) > 0 in every section
+SW-CI-001       every section has conjugate contact inside [tip, root] of the CS
+SW-BL-001       spatial minimum backlash >= -threshold in every section, both flanks
+SW-BL-002       the spatial design has no interference interval
+SW-BL-003       the spatial design meshes (has a meshing interval) in every section
+SW-PL-001       planar comparison: interference of the planar design
+SW-PL-002       meshing zone spatial against planar
+SW-TH-001       theta2 monotonic along the axis (both flanks)
+SW-FT-001       largest fit deviation of the conjugate from the fitted involute
+SW-EP-001       at least one tooth pair engaged at every WG angle
+SW-PLOT-*       a figure could not be drawn (recorded by the bundle writer)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..design import DesignResult
+
+__all__ = ["Status", "Check", "design_checks", "FIT_DEVIATION_WARNING"]
+
+Status = str  # "pass" | "warning" | "error"
+STATUSES = ("pass", "warning", "error")
+
+FIT_DEVIATION_WARNING = 5e-3
+"""mm: a fitted involute further than 5 um from the conjugate costs more backlash than the
+usual CS profile tolerance (IT5-IT6 at m = 0.5 is ~5-8 um); warn above it."""
+
+
+@dataclass(frozen=True)
+class Check:
+    """One check: ``code``, ``status`` (pass / warning / error), ``title``, ``message``."""
+
+    code: str
+    status: Status
+    title: str
+    message: str
+
+    def __post_init__(self) -> None:
+        if self.status not in STATUSES:
+            raise ValueError(f"status must be one of {', '.join(STATUSES)}, got {self.status!r}")
+
+
+def _um(x: float) -> str:
+    return f"{x * 1e3:.2f} μm"
+
+
+def _deg_iv(ivs: list[tuple[float, float]]) -> str:
+    return ", ".join(f"[{math.degrees(a):.2f}°, {math.degrees(b):.2f}°]" for a, b in ivs)
+
+
+def _clearances(r: DesignResult) -> list[Check]:
+    out = []
+    names = {
+        "tip_to_root_major_mm": ("SW-RC-001", "FS tip to CS root on the major axis"),
+        "root_to_tip_major_mm": ("SW-RC-002", "FS root to CS tip on the major axis"),
+        "tip_to_tip_minor_mm": ("SW-RC-003", "FS tip to CS tip on the minor axis"),
+    }
+    for key, (code, title) in names.items():
+        vals = [(s.radial_clearance[key], s.index) for s in r.sections]
+        v, k = min(vals)
+        status = "pass" if v > 0 else "error"
+        out.append(Check(code, status, f"radial clearance: {title}",
+                         f"smallest {v:.4f} mm in section {k} (must be > 0)"))
+    return out
+
+
+def _backlash(r: DesignResult) -> list[Check]:
+    thr = r.params.analysis.backlash_threshold
+    out = []
+    no_conj = [s.index for s in r.sections if any(v is None for v in s.conjugate_interval.values())]
+    out.append(Check("SW-CI-001", "error" if no_conj else "pass", "conjugate contact",
+                     f"no conjugate contact inside the CS tip/root band in sections {no_conj}"
+                     if no_conj else "every section has conjugate contact on both flanks"))
+    worst = min((s.flanks[side].min_backlash, s.index, side, s.flanks[side].min_backlash_phi)
+                for s in r.sections for side in (1, -1))
+    jmin, k, side, phi = worst
+    ok = jmin >= -thr
+    out.append(Check("SW-BL-001", "pass" if ok else "error", "spatial minimum backlash",
+                     f"min j = {_um(jmin)} (section {k}, {'right' if side > 0 else 'left'} flank, "
+                     f"φ = {math.degrees(phi):.2f}°); limit −{_um(thr)}"))
+    bad = [(s.index, side, s.flanks[side].interference_intervals) for s in r.sections
+           for side in (1, -1) if s.flanks[side].interference_intervals]
+    if bad:
+        where = "; ".join(f"S{k} {'R' if sd > 0 else 'L'} {_deg_iv(ivs)}" for k, sd, ivs in bad)
+        out.append(Check("SW-BL-002", "error", "spatial interference",
+                         f"j < −{_um(thr)} at {where}"))
+    else:
+        out.append(Check("SW-BL-002", "pass", "spatial interference",
+                         "no interference interval in any section"))
+    dry = [s.index for s in r.sections if not (s.flanks[1].mesh_intervals
+                                               or s.flanks[-1].mesh_intervals)]
+    out.append(Check("SW-BL-003", "error" if dry else "pass", "spatial meshing in every section",
+                     f"sections without a meshing interval: {dry}" if dry else
+                     f"every section meshes; meshing zone {math.degrees(r.meshing_zone['spatial']):.2f}° "
+                     "of φ (right flank, union over sections)"))
+    return out
+
+
+def _planar(r: DesignResult) -> list[Check]:
+    thr = r.params.analysis.backlash_threshold
+    out = []
+    pl = [(s.planar_flanks[side].min_backlash, s.index) for s in r.sections for side in (1, -1)]
+    jmin, k = min(pl)
+    secs = sorted({s.index for s in r.sections for side in (1, -1)
+                   if s.planar_flanks[side].interference_intervals})
+    if secs:
+        out.append(Check("SW-PL-001", "warning", "planar design interferes",
+                         f"one CS profile (section {r.planar.reference_section}) along the whole "
+                         f"face interferes in sections {secs}, down to {_um(jmin)} (S{k}); the "
+                         "spatial profile avoids this"))
+    else:
+        out.append(Check("SW-PL-001", "pass", "planar design interferes",
+                         f"no interference of the planar design (min j = {_um(jmin)})"))
+    zs, zp = r.meshing_zone["spatial"], r.meshing_zone["planar"]
+    status = "pass" if zs >= zp - 1e-12 else "warning"
+    out.append(Check("SW-PL-002", status, "meshing zone, spatial against planar",
+                     f"spatial {math.degrees(zs):.2f}° against planar {math.degrees(zp):.2f}° of φ"
+                     f" (right flank); engaged pairs spatial {r.engaged_pairs_spatial['min']}–"
+                     f"{r.engaged_pairs_spatial['max']}, planar {r.engaged_pairs_planar['min']}–"
+                     f"{r.engaged_pairs_planar['max']}"))
+    return out
+
+
+def _theta2(r: DesignResult) -> list[Check]:
+    bad = []
+    for side, name in ((1, "right"), (-1, "left")):
+        th = np.array([s.profile.theta2(side) for s in r.sections])
+        d = np.diff(th)
+        if not (np.all(d >= 0) or np.all(d <= 0)):
+            bad.append(name)
+    th = [math.degrees(s.profile.theta2_right) for s in r.sections]
+    return [Check("SW-TH-001", "warning" if bad else "pass", "θ2 monotonic along the axis",
+                  f"θ2 is not monotonic on the {' and '.join(bad)} flank" if bad else
+                  f"θ2 runs monotonically from {th[0]:.5f}° (S1) to {th[-1]:.5f}° "
+                  f"(S{len(th)})")]
+
+
+def _fit(r: DesignResult) -> list[Check]:
+    v, k = max((s.fit_max_deviation, s.index) for s in r.sections)
+    status = "pass" if v <= FIT_DEVIATION_WARNING else "warning"
+    return [Check("SW-FT-001", status, "involute fit deviation",
+                  f"largest deviation of the conjugate from the fitted involute {_um(v)} "
+                  f"(section {k}); warning above {_um(FIT_DEVIATION_WARNING)}")]
+
+
+def _pairs(r: DesignResult) -> list[Check]:
+    lo = r.engaged_pairs_spatial["min"]
+    return [Check("SW-EP-001", "pass" if lo >= 1 else "error", "engaged tooth pairs",
+                  f"spatial design: {lo}–{r.engaged_pairs_spatial['max']} pairs engaged "
+                  f"(mean {r.engaged_pairs_spatial['mean']:.1f}) over one FS pitch of WG motion")]
+
+
+def design_checks(result: DesignResult) -> list[Check]:
+    """Every check derived from the result, in a fixed order."""
+    return (_clearances(result) + _backlash(result) + _planar(result) + _theta2(result)
+            + _fit(result) + _pairs(result))
