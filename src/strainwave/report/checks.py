@@ -105,13 +105,13 @@ def _backlash(r: DesignResult) -> list[Check]:
                                                or s.flanks[-1].mesh_intervals)]
     out.append(Check("SW-BL-003", "error" if dry else "pass", "spatial meshing in every section",
                      f"sections without a meshing interval: {dry}" if dry else
-                     f"every section meshes; meshing zone {math.degrees(r.meshing_zone['spatial']):.2f}° "
-                     "of φ (right flank, union over sections)"))
+                     "every section meshes; meshing zone "
+                     f"{math.degrees(r.meshing_zone['spatial']):.2f}° of φ (right flank, union "
+                     "over sections)"))
     return out
 
 
 def _planar(r: DesignResult) -> list[Check]:
-    thr = r.params.analysis.backlash_threshold
     out = []
     pl = [(s.planar_flanks[side].min_backlash, s.index) for s in r.sections for side in (1, -1)]
     jmin, k = min(pl)

@@ -185,7 +185,8 @@ def _comparison_html(result: DesignResult) -> str:
     summary = _table(["quantity", "spatial", "planar"], [
         ["meshing zone, right flank, union over sections (deg of φ)",
          f"{math.degrees(zs):.2f}", f"{math.degrees(zp):.2f}"],
-        ["meshing zone, left flank (deg of φ)", f"{math.degrees(result.meshing_zone_left['spatial']):.2f}",
+        ["meshing zone, left flank (deg of φ)",
+         f"{math.degrees(result.meshing_zone_left['spatial']):.2f}",
          f"{math.degrees(result.meshing_zone_left['planar']):.2f}"],
         ["engaged tooth pairs min / mean / max", f"{es['min']} / {es['mean']:.1f} / {es['max']}",
          f"{ep['min']} / {ep['mean']:.1f} / {ep['max']}"],
