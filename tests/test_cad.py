@@ -1,0 +1,223 @@
+"""Tests of the CAD adapter (``strainwave[cad]``): solids, checks, export, interference and
+clearance against the design engine.  Every test is marked ``cad``; FreeCAD ones also
+``freecad``.  Sector models (``teeth=K``) keep the run short; one full 202-tooth CS is built."""
+
+from __future__ import annotations
+
+import math
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+pytest.importorskip("build123d")
+pytest.importorskip("manifold3d")
+pytest.importorskip("trimesh")
+
+from strainwave.cad import CadError, checks, occ, solids  # noqa: E402
+from strainwave.cad.command import run_cad  # noqa: E402
+from strainwave.cad.profiles import (  # noqa: E402
+    SamplingParams,
+    cs_loop,
+    tooth_material_angles,
+)
+from strainwave.design import design  # noqa: E402
+from strainwave.io.config import load_preset  # noqa: E402
+
+pytestmark = pytest.mark.cad
+
+K = 11  # teeth of the meshing-sector models
+TEETH = np.arange(-(K // 2), K // 2 + 1)
+
+
+@pytest.fixture(scope="module")
+def l80():
+    p = load_preset("seed-L80")
+    return p, design(p)
+
+
+@pytest.fixture(scope="module")
+def l50():
+    p = load_preset("seed-L50")
+    return p, design(p)
+
+
+@pytest.fixture(scope="module")
+def sector80(l80):
+    r = l80[1]
+    return {"cs": solids.build_circular_spline(r, "spatial", teeth=K),
+            "ruled": solids.build_circular_spline(r, "ruled", teeth=K),
+            "planar": solids.build_circular_spline(r, "planar", teeth=K),
+            "fs": solids.build_flexspline(r, teeth=K)}
+
+
+@pytest.fixture(scope="module")
+def full_cs(l80, tmp_path_factory):
+    part = solids.build_circular_spline(l80[1], "spatial")
+    path = tmp_path_factory.mktemp("full") / "circular_spline.step"
+    occ.write_step(part.shape, path)
+    return part, path
+
+
+def test_import_strainwave_does_not_load_cad_stack():
+    code = ("import sys, strainwave, strainwave.design, strainwave.io.config;"
+            "bad=[m for m in ('OCP','build123d','trimesh','manifold3d') if m in sys.modules];"
+            "print(bad); raise SystemExit(1 if bad else 0)")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert res.returncode == 0, res.stdout
+
+
+def test_tooth_placement_wg_zero_centres_tooth0_in_space0(l80, sector80):
+    r = l80[1]
+    g = r.geometry
+    # phi_H = -(z1/z2) phi for tooth 0, and tooth i advances by one FS pitch
+    phi = tooth_material_angles(g.z1, g.z2, 0.3, [0, 3])
+    assert phi[0] == pytest.approx(-(g.z2 / g.z1) * 0.3)
+    assert phi[1] - phi[0] == pytest.approx(3 * 2 * math.pi / g.z1)
+    # at WG angle 0 tooth 0 sits symmetrically in space 0: equal clearance both sides
+    sc = checks.section_clearance(r, sector80["fs"].shape, sector80["cs"].shape, 5, [0])
+    assert sc.clearance[1][0] == pytest.approx(sc.clearance[-1][0], abs=2e-6)
+    assert sc.clearance[1][0] > 0
+
+
+def test_flank_bspline_matches_involute(l80):
+    """17 interpolation points: the CS flank edge deviates < 0.05 um from the involute."""
+    from OCP.BRepAdaptor import BRepAdaptor_Curve
+
+    prof = l80[1].sections[4].profile
+    spec = cs_loop(prof, 202, [0], prof.root_radius + 1.5, SamplingParams())[1]
+    e = occ.edge(spec, 0.0)
+    from OCP.TopoDS import TopoDS
+
+    c = BRepAdaptor_Curve(TopoDS.Edge(e))
+    u = np.linspace(c.FirstParameter(), c.LastParameter(), 1001)
+    p = np.array([[c.Value(x).X(), c.Value(x).Y()] for x in u])
+    R = np.hypot(*p.T)
+    ang = np.arctan2(p[:, 0], p[:, 1])
+    dev = prof.base_radius * np.abs(-prof.half_angle(R, -1) - ang)
+    assert dev.max() < 5e-5
+
+
+@pytest.mark.parametrize("name", ["cs", "ruled", "planar", "fs"])
+def test_sector_solids_valid_closed_volume(sector80, name):
+    chk = checks.check_solid(sector80[name])
+    assert chk.valid and chk.closed and chk.solids == 1
+    assert abs(chk.relative_error) < 1e-3
+    # one face per flank, root and tip: 4 per tooth + closure and caps
+    assert chk.faces == 4 * K + 6
+
+
+def test_full_cs_and_step_roundtrip(full_cs):
+    part, path = full_cs
+    chk = checks.check_solid(part)
+    assert chk.valid and chk.closed and chk.solids == 1
+    assert chk.faces == 4 * 202 + 3 + 1  # ring faces + cylinder + 2 caps (+ seam-split cylinder)
+    assert abs(chk.relative_error) < 1e-3
+    rt = checks.step_roundtrip(part.shape, path)
+    assert rt["solids"] == 1
+    assert abs(rt["volume_relative_error"]) < 1e-6
+    assert rt["bbox_max_error"] < 1e-4
+
+
+@pytest.mark.freecad
+def test_freecad_opens_step_with_same_volume(full_cs):
+    if shutil.which("freecadcmd") is None:
+        pytest.skip("freecadcmd not installed (apt-get install freecad)")
+    part, path = full_cs
+    fc = checks.freecad_volume(path)
+    assert fc["solids"] == 1 and fc["valid"]
+    assert fc["volume"] == pytest.approx(occ.volume(part.shape), rel=1e-4)
+
+
+def test_flexspline_and_wave_generator_full(l80):
+    r = l80[1]
+    wg = solids.build_wave_generator(r)
+    chk = checks.check_solid(wg)
+    assert chk.ok
+    fs = solids.build_flexspline(r, teeth=3, wg_angle=math.radians(10.0))
+    assert checks.check_solid(fs).ok
+
+
+def test_interference_spatial_zero_and_turned_positive(l80, sector80):
+    cs, fs = sector80["cs"].shape, sector80["fs"].shape
+    mesh0 = checks.mesh_interference(fs, cs)["volume"]
+    assert mesh0 < 1e-4  # mm^3: resolution bound of the 0.2 um mesh, see docs/cad.md
+    turned = solids.build_flexspline(l80[1], teeth=K, extra_rotation=math.radians(0.02)).shape
+    mesh1 = checks.mesh_interference(turned, cs)["volume"]
+    exact1 = checks.exact_interference(turned, cs)
+    assert exact1 > 0.1
+    assert mesh1 == pytest.approx(exact1, rel=0.02)
+
+
+def test_interference_planar_l50_positive(l50):
+    r = l50[1]
+    fs = solids.build_flexspline(r, teeth=K).shape
+    planar = solids.build_circular_spline(r, "planar", teeth=K).shape
+    spatial = solids.build_circular_spline(r, "spatial", teeth=K).shape
+    v_pl = checks.mesh_interference(fs, planar)["volume"]
+    v_sp = checks.mesh_interference(fs, spatial)["volume"]
+    assert v_pl > 0.1
+    assert v_sp < 1e-3 * v_pl
+
+
+@pytest.mark.parametrize("section", [3, 5, 7])
+def test_section_clearance_matches_core_backlash(l80, sector80, section):
+    r = l80[1]
+    sc = checks.section_clearance(r, sector80["fs"].shape, sector80["cs"].shape, section, TEETH)
+    for side in (1, -1):
+        core = checks.core_backlash(r, section, sc.phi, side)
+        # at WG angle 0 the teeth sit on the design's phi grid: the same numbers as the result
+        idx = np.rint((sc.phi + math.pi / 2) / (r.phi[1] - r.phi[0])).astype(int)
+        grid = r.sections[section - 1].flanks[side].backlash[idx]
+        assert np.allclose(core, grid, atol=1e-9)
+        np.testing.assert_allclose(sc.clearance[side], np.maximum(core, 0.0), atol=5e-4)  # 0.5 um
+
+
+@pytest.mark.parametrize("section", [3, 5, 7])
+def test_ruled_vs_spatial_profiles_and_solids_agree(l80, sector80, section):
+    r = l80[1]
+    a = checks.section_clearance(r, sector80["fs"].shape, sector80["cs"].shape, section, TEETH)
+    b = checks.section_clearance(r, sector80["fs"].shape, sector80["ruled"].shape, section,
+                                 TEETH)
+    for side in (1, -1):
+        d = checks.ruled_backlash_difference(r, section, a.phi, side)
+        assert np.abs(d["spatial_check"]).max() < 5e-4
+        on_solids = b.clearance[side] - a.clearance[side]
+        np.testing.assert_allclose(on_solids, d["difference"], atol=1e-4)
+    # section 5 (L = 80): what the models give (about 0.48 um, not the paper's 2.7 um)
+    if section == 5:
+        assert 0.3e-3 < float(np.median(d["difference"])) < 0.7e-3
+
+
+def test_run_cad_writes_files_and_is_atomic(l80, tmp_path, monkeypatch):
+    p, r = l80
+    seen = []
+    files = run_cad(p, r, tmp_path / "out", teeth=3, progress=lambda d, t, s: seen.append(d))
+    names = {f.name for f in files}
+    for n in ("circular_spline", "circular_spline_ruled", "circular_spline_planar",
+              "flexspline", "wave_generator"):
+        assert f"{n}.step" in names and f"{n}.stl" in names
+    assert "assembly.step" in names
+    assert all(f.exists() and f.stat().st_size > 0 for f in files)
+    assert seen[-1] == max(seen) > 0
+    assert sorted(x.name for x in (tmp_path / "out").iterdir()) == sorted(names)
+    asm = occ.read_step(tmp_path / "out" / "assembly.step")
+    assert occ.count(asm, "solid") == 3
+
+    def boom(*a, **k):
+        raise RuntimeError("Standard_Failure")
+
+    monkeypatch.setattr("strainwave.cad.command.build_flexspline", boom)
+    with pytest.raises(CadError, match="building deformed FS failed"):
+        run_cad(p, r, tmp_path / "fail", teeth=3)
+    assert list((tmp_path / "fail").iterdir()) == []
+
+
+def test_run_cad_rejects_bad_options(l80, tmp_path):
+    p, r = l80
+    with pytest.raises(CadError, match="--teeth"):
+        run_cad(p, r, tmp_path, teeth=0)
+    with pytest.raises(CadError, match="outer radius"):
+        solids.build_circular_spline(r, "spatial", teeth=3, outer_radius=52.0)
