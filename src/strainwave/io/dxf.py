@@ -194,7 +194,8 @@ def _new_doc():  # type: ignore[no-untyped-def]
     import ezdxf
     from ezdxf import units
 
-    doc = ezdxf.new("R2010", setup=False)
+    with _fixed_metadata():  # the ezdxf marker string is stamped when the document is made
+        doc = ezdxf.new("R2010", setup=False)
     doc.units = units.MM
     doc.header["$MEASUREMENT"] = 1  # metric
     doc.header["$INSUNITS"] = units.MM

@@ -99,8 +99,7 @@ def backlash_cmap() -> ListedColormap:
     reds = mpl.colormaps["Reds"](np.linspace(0.95, 0.3, 128))
     blues = mpl.colormaps["Blues"](np.linspace(0.3, 0.95, 128))
     cmap = ListedColormap(np.vstack([reds, blues]), name="strainwave_backlash")
-    cmap.set_bad((1.0, 1.0, 1.0, 0.0))
-    return cmap
+    return cmap.with_extremes(bad=(1.0, 1.0, 1.0, 0.0))
 
 
 def backlash_norm(result) -> SymLogNorm:
