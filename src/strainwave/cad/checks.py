@@ -27,11 +27,16 @@ from .solids import Part
 
 __all__ = ["SolidCheck", "volume_estimate", "check_solid", "step_roundtrip", "freecad_volume",
            "mesh_interference", "exact_interference", "SectionClearance", "section_clearance",
-           "core_backlash", "ruled_backlash_difference", "MESH_DEFLECTION"]
+           "core_backlash", "ruled_backlash_difference", "MESH_DEFLECTION",
+           "SCREEN_DEFLECTION"]
 
 #: Linear deflection of the interference meshes (mm).  Chords of a concave face can bulge
 #: into the gap by at most this much, which bounds a spurious overlap (see docs/cad.md).
 MESH_DEFLECTION = 2e-4
+#: Coarser deflection (mm) for screening the full 200/202-tooth models within the 5 s budget
+#: (meshing the full FS at 1 um takes 3.3 s alone); the exact or fine checks then run on the
+#: meshing sectors.
+SCREEN_DEFLECTION = 2e-3
 
 
 @dataclass(frozen=True)
@@ -154,8 +159,8 @@ def mesh_interference(a, b, deflection: float = MESH_DEFLECTION) -> dict[str, fl
 
     Returns the intersection volume and the mesh volumes of both parts (their difference to the
     exact volumes shows the tessellation error)."""
-    box = occ.bbox(a)
-    shift = 0.5 * (box[0] + box[1])
+    box = occ.bbox(a, optimal=False)
+    shift = 0.5 * (box[0] + box[1])  # centre the coordinates: float rounding ~ 1e-15 * size
     ma, mb = _manifold(a, deflection, shift), _manifold(b, deflection, shift)
     inter = ma ^ mb
     return {"volume": float(inter.volume()), "volume_a": float(ma.volume()),

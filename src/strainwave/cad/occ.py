@@ -167,10 +167,14 @@ def volume(shape: TopoDS_Shape, tolerance: float = VOLUME_TOLERANCE) -> float:
     return float(props.Mass())
 
 
-def bbox(shape: TopoDS_Shape) -> np.ndarray:
-    """Tight bounding box ``(2, 3)`` (min row, max row), mm."""
+def bbox(shape: TopoDS_Shape, optimal: bool = True) -> np.ndarray:
+    """Bounding box ``(2, 3)`` (min row, max row), mm: tight (``optimal``, exact geometry) or
+    the fast enlarged box."""
     box = Bnd_Box()
-    BRepBndLib.AddOptimal_s(shape, box, False, False)
+    if optimal:
+        BRepBndLib.AddOptimal_s(shape, box, False, False)
+    else:
+        BRepBndLib.Add_s(shape, box, True)
     lo, hi = box.CornerMin(), box.CornerMax()
     return np.array([[lo.X(), lo.Y(), lo.Z()], [hi.X(), hi.Y(), hi.Z()]])
 

@@ -1,0 +1,105 @@
+"""Timings of the CAD adapter on this machine (issue 3 targets in brackets).
+
+    .venv/bin/python benchmarks/bench_cad.py [--repeat N]
+
+Prints median wall times of: the full 202-tooth 9-section spatial CS built and written as STEP
+(<= 15 s), the deformed 200-tooth FS (<= 30 s), the interference screen of the full FS and CS by
+the mesh route (<= 5 s), one section clearance on the meshing-sector solids (<= 2 s), the peak
+resident memory (<= 2 GB), and a fixed reference workload (numpy) to compare machines.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import pathlib
+import resource
+import statistics
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+
+def _median(fn, repeat: int) -> tuple[float, object]:
+    times, out = [], None
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times), out
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeat", type=int, default=3)
+    args = ap.parse_args()
+    from strainwave.design import design
+    from strainwave.io.config import load_preset
+
+    t_ref, _ = _median(lambda: np.linalg.eigvalsh(np.random.default_rng(0).random((600, 600))
+                                                  + np.eye(600)), args.repeat)
+    t0 = time.perf_counter()
+    from strainwave.cad import checks, occ, solids
+    t_import = time.perf_counter() - t0
+    p = load_preset("seed-L80")
+    t_design, r = _median(lambda: design(p), args.repeat)
+    tmp = pathlib.Path(tempfile.mkdtemp())
+
+    def cs_step():
+        part = solids.build_circular_spline(r, "spatial")
+        occ.write_step(part.shape, tmp / "cs.step")
+        return part
+
+    t_cs, cs = _median(cs_step, args.repeat)
+    t_fs, fs = _median(lambda: solids.build_flexspline(r), args.repeat)
+    t_screen, inter = _median(lambda: checks.mesh_interference(
+        fs.shape, cs.shape, checks.SCREEN_DEFLECTION), args.repeat)
+    k = 11
+    cs_k = solids.build_circular_spline(r, "spatial", teeth=k)
+    fs_k = solids.build_flexspline(r, teeth=k)
+    teeth = range(-(k // 2), k // 2 + 1)
+    t_clear, sc = _median(lambda: checks.section_clearance(r, fs_k.shape, cs_k.shape, 5, teeth),
+                          args.repeat)
+    core = checks.core_backlash(r, 5, sc.phi, 1)
+    agree = float(np.max(np.abs(sc.clearance[1] - np.maximum(core, 0))))
+    t_exact, v_exact = _median(lambda: checks.exact_interference(
+        solids.build_flexspline(r, teeth=k, extra_rotation=math.radians(0.02)).shape,
+        cs_k.shape), 1)
+    fine = checks.mesh_interference(fs_k.shape, cs_k.shape)["volume"]
+    t_exact0, v_exact0 = _median(lambda: checks.exact_interference(fs_k.shape, cs_k.shape), 1)
+    r50 = design(load_preset("seed-L50"))
+    f50 = solids.build_flexspline(r50, teeth=k).shape
+    v50 = {m: checks.mesh_interference(f50, solids.build_circular_spline(r50, m, teeth=k).shape)
+           ["volume"] for m in ("planar", "spatial")}
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # kB -> MB (Linux)
+    rows = [
+        ("reference: numpy eigvalsh 600x600", t_ref, None),
+        ("import strainwave.cad (first)", t_import, None),
+        ("design seed-L80", t_design, None),
+        ("full spatial CS (202 teeth, 9 sections) + STEP", t_cs, 15.0),
+        ("deformed FS (200 teeth, 9 sections)", t_fs, 30.0),
+        ("interference screen full FS x CS (mesh, 2 um)", t_screen, 5.0),
+        (f"section-5 clearance, {k} teeth, both flanks", t_clear, 2.0),
+        (f"exact OCC common, {k}-tooth sectors, FS +0.02 deg", t_exact, None),
+    ]
+    print(f"strainwave CAD benchmark (median of {args.repeat}, python {sys.version.split()[0]})")
+    for name, t, target in rows:
+        tgt = f"(target <= {target:g} s)" if target else ""
+        print(f"  {name:<52s} {t:8.3f} s {tgt}")
+    print(f"  {'peak resident memory':<52s} {peak:8.0f} MB (target <= 2048 MB)")
+    print(f"  full-model mesh interference, spatial design: {inter['volume']:.3e} mm^3")
+    print(f"  {k}-tooth sector mesh (0.2 um) interference, spatial: {fine:.3e} mm^3; exact "
+          f"{v_exact0:.3e} mm^3 ({t_exact0:.1f} s)")
+    print(f"  exact sector interference, FS turned 0.02 deg: {v_exact:.4f} mm^3")
+    print(f"  seed-L50 {k}-tooth sectors, mesh: planar CS {v50['planar']:.4f} mm^3, spatial CS "
+          f"{v50['spatial']:.3e} mm^3")
+    print(f"  section-5 clearance vs core backlash, right flank: max |diff| = "
+          f"{agree * 1e3:.3f} um")
+    print(f"  CS volume {occ.volume(cs.shape):.3f} mm^3, FS volume {occ.volume(fs.shape):.3f} mm^3")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
