@@ -190,7 +190,7 @@ def _fixed_metadata() -> Iterator[None]:
         ezdxf.options.write_fixed_meta_data_for_testing = old
 
 
-def _new_doc():  # type: ignore[no-untyped-def]
+def _new_doc():
     import ezdxf
     from ezdxf import units
 
@@ -210,7 +210,7 @@ def _rounded(v: np.ndarray) -> list[tuple[float, float, float]]:
             for x, y, b in v]
 
 
-def _save(doc, path: Path) -> Path:  # type: ignore[no-untyped-def]
+def _save(doc, path: Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     with _fixed_metadata():
         doc.saveas(path)
