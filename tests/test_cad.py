@@ -104,7 +104,7 @@ def test_flank_bspline_matches_involute(l80):
 def test_sector_solids_valid_closed_volume(sector80, name):
     chk = checks.check_solid(sector80[name])
     assert chk.valid and chk.closed and chk.solids == 1
-    assert abs(chk.relative_error) < 1e-3
+    assert abs(chk.relative_error) < 1e-5  # acceptance 1e-3; measured ~1e-7
     # one face per flank, root and tip: 4 per tooth + closure and caps
     assert chk.faces == 4 * K + 6
 
@@ -114,7 +114,7 @@ def test_full_cs_and_step_roundtrip(full_cs):
     chk = checks.check_solid(part)
     assert chk.valid and chk.closed and chk.solids == 1
     assert chk.faces == 4 * 202 + 3 + 1  # ring faces + cylinder + 2 caps (+ seam-split cylinder)
-    assert abs(chk.relative_error) < 1e-3
+    assert abs(chk.relative_error) < 1e-5  # acceptance 1e-3; measured ~1e-7
     rt = checks.step_roundtrip(part.shape, path)
     assert rt["solids"] == 1
     assert abs(rt["volume_relative_error"]) < 1e-6

@@ -245,8 +245,15 @@ def bore_loop(geom: GearGeometry, curve: NeutralCurve, phi_h: float,
                                                phi_h))]
 
 
+#: Longest chord (mm) of the polygons used for the independent area estimate: the area deficit
+#: of a chord c on radius r is ~ c^3 / (12 r) per chord, < 1e-9 of a section at 5 um.
+_MAX_CHORD = 0.005
+
+
 def _sample_edge(e: EdgeSpec, per_edge: int) -> FloatArray:
     p = e.points
+    length = float(np.sum(np.hypot(*np.diff(p, axis=0).T)))
+    per_edge = max(per_edge, int(length / _MAX_CHORD) + 2)
     if e.kind == "line":
         s = np.linspace(0.0, 1.0, per_edge)[:, None]
         return p[0] + s * (p[1] - p[0])
@@ -264,7 +271,7 @@ def _sample_edge(e: EdgeSpec, per_edge: int) -> FloatArray:
         pts = np.vstack([p, p[:1]])
         u = np.linspace(0.0, 1.0, len(pts))
         cs = CubicSpline(u, pts, bc_type="periodic")
-        return cs(np.linspace(0.0, 1.0, per_edge * 8))
+        return cs(np.linspace(0.0, 1.0, per_edge))
     from scipy.interpolate import CubicSpline
     u = np.linspace(0.0, 1.0, len(p))
     return CubicSpline(u, p, bc_type="not-a-knot")(np.linspace(0.0, 1.0, per_edge))
