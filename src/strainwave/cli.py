@@ -45,13 +45,10 @@ class _Progress:
 
 
 def _load(args: argparse.Namespace) -> tuple[object, str]:
-    from .io.config import load_config, preset_text
+    from .io.config import load_config, load_preset, preset_text
 
     if getattr(args, "example", None):
-        text = preset_text(args.example)
-        from .io.config import loads_config
-
-        return loads_config(text, f"preset {args.example}"), text
+        return load_preset(args.example), preset_text(args.example)
     if not args.config:
         raise _Usage("give a CONFIG.toml file or --example NAME (see `strainwave examples`)")
     path = Path(args.config)
@@ -293,6 +290,12 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except OSError as exc:
         print(f"strainwave: error: {exc}", file=sys.stderr)
+        return EXIT_FAIL
+    except Exception as exc:  # a bug of ours: one line, the traceback only on request
+        if os.environ.get("STRAINWAVE_DEBUG"):
+            raise
+        print(f"strainwave: internal error: {type(exc).__name__}: {exc} (please report it; "
+              "set STRAINWAVE_DEBUG=1 for the traceback)", file=sys.stderr)
         return EXIT_FAIL
 
 

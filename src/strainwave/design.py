@@ -9,8 +9,10 @@ engaged tooth pairs and the radial clearance checks (THEORY section 4).
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
+from typing import Any
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -28,8 +30,13 @@ from .fitting.involute_fit import FlankFit, fit_involute_flank
 from .geometry.involute import InvoluteFlank
 from .kinematics.coning import section_displacements
 from .kinematics.neutral_curve import ExactCurve, FirstOrderCurve, NeutralCurve
-from .kinematics.shapes import make_shape
-from .params import DesignParams, GearGeometry, Kinematics
+from .analysis.conjugate_profile import ConjugateProfile, swept_flank
+from .geometry.dcta import DctaFlank
+from .kinematics.cams import EllipticalCamCurve, TwoDiscShape
+from .kinematics.measured import measured_shape, measured_w0
+from .kinematics.motion import tooth_to_cs, tooth_to_cs_pairwise, wg_angle
+from .kinematics.shapes import ShapeFunction, make_shape
+from .params import DesignParams, GearGeometry, Kinematics, WaveGeneratorShape
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
 
 __all__ = [
@@ -127,20 +134,55 @@ class DesignResult:
         return self.sections[index - 1]
 
 
-def fs_flanks(geom: GearGeometry, r_lo: float) -> dict[int, InvoluteFlank]:
-    """Right (+1) and left (-1) FS involute flanks from radius ``r_lo`` to the tip."""
+def fs_flanks(geom: GearGeometry, r_lo: float) -> dict[int, Any]:
+    """Right (+1) and left (-1) FS flanks (involute or DCTA) from radius ``r_lo`` to the tip."""
+    if geom.dcta is not None:
+        full = _dcta_flank(geom)
+        right_d = full.restricted(r_lo) if r_lo > geom.rf1 else full
+        return {1: right_d, -1: right_d.mirrored()}
     right = InvoluteFlank.between_radii(
         geom.rb1, geom.theta1, geom.pressure_angle, geom.neutral_radius, r_lo, geom.ra1, 1
     )
     return {1: right, -1: right.mirrored()}
 
 
+@functools.lru_cache(maxsize=32)
+def _dcta_flank(geom: GearGeometry) -> DctaFlank:
+    return DctaFlank.build(
+        module=geom.module,
+        pitch_radius=geom.r1,
+        profile_shift=geom.x1,
+        neutral_radius=geom.neutral_radius,
+        root_radius=geom.rf1,
+        tip_radius=geom.ra1,
+        z1=geom.z1,
+        dcta=geom.dcta,
+    )
+
+
 def section_curve(
-    params: DesignParams, w0: float, tolerances: Tolerances = DEFAULT_TOLERANCES
+    params: DesignParams,
+    w0: float,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+    position: float | None = None,
 ) -> NeutralCurve:
-    """The deformed neutral curve of a section with major-axis displacement ``w0``."""
+    """The deformed neutral curve of a section with major-axis displacement ``w0``.
+
+    ``position`` (mm from the diaphragm) is needed only for measured wave-generator data.
+    """
     geom = params.gear.geometry
-    shape = make_shape(params.wave_generator, geom.wave_count)
+    wg = params.wave_generator
+    shape: ShapeFunction
+    if wg.shape is WaveGeneratorShape.ELLIPTICAL_CAM:
+        delta = wg.bearing_thickness + (geom.rf1 - geom.neutral_radius)
+        return EllipticalCamCurve(geom.neutral_radius, w0, delta,
+                                  tolerances.exact_kinematics_samples)
+    if wg.shape is WaveGeneratorShape.TWO_DISC:
+        shape = TwoDiscShape(w0, geom.neutral_radius, wg.wrap_angle)
+    elif wg.shape is WaveGeneratorShape.MEASURED:
+        shape = measured_shape(wg, geom.wave_count, position)
+    else:
+        shape = make_shape(wg, geom.wave_count)
     if params.analysis.kinematics is Kinematics.EXACT:
         return ExactCurve(
             shape,
@@ -168,6 +210,104 @@ def _cs_profile(params: DesignParams, data: dict, x2_ref: float) -> CircularSpli
     )
     return CircularSplineProfile(
         data["fit"][1].theta2, data["fit"][-1].theta2, ra2, rf2, geom.rb2, geom.pressure_angle
+    )
+
+
+def _conjugate_section(
+    params: DesignParams,
+    curve: NeutralCurve,
+    full: dict[int, Any],
+    env: dict[int, EnvelopeResult],
+    phi: FloatArray,
+) -> dict[str, Any]:
+    """CS space = the conjugate itself (swept boundary of each FS flank), for non-involute teeth."""
+    geom, gp = params.gear.geometry, params.gear
+    wmin, wmax = curve.radial_displacement_range()
+    clear = geom.dedendum_clearance_coefficient * geom.module
+    ra2 = gp.circular_spline_tip_radius or geom.rf1 + wmax + clear
+    rf2 = gp.circular_spline_root_radius or geom.ra1 + wmax + clear
+    frame = curve.frame(phi)
+    tip = tooth_to_cs(
+        frame, wg_angle(phi, geom.z1, geom.z2), full[1].points(np.array([full[1].t_max]))
+    )
+    tip_r = np.hypot(tip[:, 0, 0], tip[:, 0, 1])
+    live = phi[tip_r > ra2]
+    if live.size < 3:
+        raise DesignError("no conjugate contact: the FS tip never reaches the CS tip circle")
+    # radii: cosine-spaced, plus a geometric grading towards the highest radius the FS tip
+    # reaches, where the swept boundary turns with a vertical tangent (eta ~ sqrt(R_top - R))
+    i = int(np.argmax(tip_r))
+    r_top = float(tip_r[i])
+    if 0 < i < tip_r.size - 1:
+        y0, y1, y2 = tip_r[i - 1], tip_r[i], tip_r[i + 1]
+        den = y0 - 2 * y1 + y2
+        if den < 0:
+            r_top = float(y1 - (y2 - y0) ** 2 / (8 * den))
+    s = 0.5 - 0.5 * np.cos(np.linspace(0.0, math.pi, 241))
+    graded = r_top - 0.05 * 0.6 ** np.arange(40)
+    radii = np.unique(np.concatenate([ra2 + (rf2 - ra2) * s, graded[graded > ra2], [r_top]]))
+    radii = radii[(radii >= ra2) & (radii <= rf2)]
+    etas: dict[int, FloatArray] = {}
+    fits: dict[int, FlankFit] = {}
+    for side in (1, -1):
+        eta, reached = swept_flank(curve, full[side], geom.z1, geom.z2, radii, live)
+        if not reached.any():
+            raise DesignError("no conjugate contact: the FS flank never reaches the CS flank")
+        last = int(np.nonzero(reached)[0].max())
+        eta[last + 1 :] = eta[last]  # radial continuation to the root circle
+        first = int(np.nonzero(reached)[0].min())
+        eta[:first] = eta[first]
+        etas[side] = eta
+    prof = ConjugateProfile(radii, etas[1], etas[-1], ra2, rf2, geom.r2, geom.pressure_angle)
+    env = {side: _on_boundary(curve, full[side], env[side], prof, geom) for side in (1, -1)}
+    for side in (1, -1):
+        e = env[side]
+        band = (e.radius >= ra2) & (e.radius <= rf2)
+        dev = (prof.half_angle(e.radius[band], side) - e.angle[band] * side) * e.radius[band]
+        if dev.size == 0:
+            dev = np.zeros(1)
+        fits[side] = FlankFit(
+            prof.theta2(side),
+            e.radius[band],
+            dev,
+            float(np.max(np.abs(dev))),
+            float(np.sqrt(np.mean(dev * dev))),
+            float(e.radius[band][np.argmin(np.abs(dev))]) if band.any() else math.nan,
+        )
+    e2 = geom.r2 * (prof.theta2(1) + prof.theta2(-1))
+    return {"env": env, "fit": fits, "e2": e2, "x2": geom.x2_from_space_width(e2),
+            "profile": prof}
+
+
+def _on_boundary(
+    curve: NeutralCurve, flank: Any, env: EnvelopeResult, prof: ConjugateProfile,
+    geom: GearGeometry
+) -> EnvelopeResult:
+    """Re-select the envelope roots: per flank parameter, the root lying on the swept boundary
+    (the CS flank); parameters whose roots all lie inside the swept region are dropped (that
+    part of the FS flank never touches the CS).  Tolerance 1e-5 mm (0.01 um)."""
+    roots = env.all_roots
+    t, phi = roots[:, 0], roots[:, 1]
+    fr = curve.frame(phi)
+    x = tooth_to_cs_pairwise(fr, wg_angle(phi, geom.z1, geom.z2), flank.points(t))
+    r = np.hypot(x[:, 0], x[:, 1])
+    zeta = np.arctan2(x[:, 0], x[:, 1]) * flank.side
+    inside = (r >= prof.tip_radius) & (r <= prof.root_radius)
+    gap = np.where(inside, (prof.half_angle(r, flank.side) - zeta) * r, np.inf)
+    keep = np.abs(gap) <= 1e-5
+    order = np.lexsort((np.abs(gap), t))
+    first = np.ones(order.size, dtype=bool)
+    first[1:] = t[order][1:] != t[order][:-1]
+    pick = order[first & keep[order]]
+    return EnvelopeResult(
+        t=t[pick],
+        phi=phi[pick],
+        points=x[pick],
+        residual=env.residual,
+        iterations=env.iterations,
+        all_roots=roots,
+        success=env.success and pick.size > 0,
+        message=env.message if pick.size else "no envelope point on the swept boundary",
     )
 
 
@@ -261,8 +401,11 @@ def design(
     an, cup = params.analysis, params.cup
     waves = geom.wave_count
     w0_ref = params.wave_generator.deformation_coefficient * geom.module
-    w0s = section_displacements(cup, w0_ref)
     positions = cup.axial_positions()
+    if params.wave_generator.shape is WaveGeneratorShape.MEASURED:
+        w0s = [measured_w0(params.wave_generator, geom.wave_count, p) for p in positions]
+    else:
+        w0s = section_displacements(cup, w0_ref)
     half = math.pi / waves
     n_phi = int(round(2 * half / an.backlash_step))
     phi: FloatArray = np.asarray(-half + np.arange(n_phi) * (2 * half / n_phi), dtype=np.float64)
@@ -270,6 +413,8 @@ def design(
     active = fs_flanks(geom, geom.form_radius)
     full = fs_flanks(geom, max(geom.rf1, geom.rb1 * (1 + 1e-12)))
     t_active = active[1].samples(an.flank_samples)
+    # a DCTA flank changes curvature at its joints: sample it 4x denser for the backlash
+    n_backlash = an.flank_samples if geom.is_involute else 4 * an.flank_samples
     n = len(w0s)
     total_steps = 2 * n
 
@@ -278,7 +423,7 @@ def design(
     for k, w0 in enumerate(w0s):
         if progress:
             progress(k, total_steps, f"section {k + 1}: envelope and fit")
-        curve = section_curve(params, w0, tolerances)
+        curve = section_curve(params, w0, tolerances, positions[k])
         curves.append(curve)
         env: dict[int, EnvelopeResult] = {}
         fits: dict[int, FlankFit] = {}
@@ -297,14 +442,20 @@ def design(
             except DesignError as exc:
                 raise DesignError(f"section {k + 1} (w0 = {w0:.4f} mm): {exc}") from None
             env[side] = e
-            fits[side] = fit_involute_flank(
-                e.radius, e.angle * side, geom.pressure_angle, geom.rb2, an.fit_method
-            )
-        e2 = geom.r2 * (fits[1].theta2 + fits[-1].theta2)
-        partial.append({"env": env, "fit": fits, "e2": e2, "x2": geom.x2_from_space_width(e2)})
+            if geom.is_involute:
+                fits[side] = fit_involute_flank(
+                    e.radius, e.angle * side, geom.pressure_angle, geom.rb2, an.fit_method
+                )
+        if geom.is_involute:
+            e2 = geom.r2 * (fits[1].theta2 + fits[-1].theta2)
+            data = {"env": env, "fit": fits, "e2": e2, "x2": geom.x2_from_space_width(e2)}
+        else:
+            data = _conjugate_section(params, curve, full, env, phi)
+        partial.append(data)
     ref_cup = cup.reference_index
-    for data in partial:
-        data["profile"] = _cs_profile(params, data, partial[ref_cup]["x2"])
+    if geom.is_involute:
+        for data in partial:
+            data["profile"] = _cs_profile(params, data, partial[ref_cup]["x2"])
 
     ref = (an.planar_reference_section or (cup.reference_index + 1)) - 1
     planar = PlanarResult(ref + 1, partial[ref]["profile"], partial[ref]["e2"], partial[ref]["x2"])
@@ -328,7 +479,7 @@ def design(
         conj: dict[int, tuple[float, float] | None] = {}
         for side in (1, -1):
             j = backlash_curves(
-                curve, full[side], phi, geom.z1, geom.z2, [prof, planar.profile], an.flank_samples
+                curve, full[side], phi, geom.z1, geom.z2, [prof, planar.profile], n_backlash
             )
             flanks[side] = _flank_analysis(side, j[0], phi, thr)
             pflanks[side] = _flank_analysis(side, j[1], phi, thr)

@@ -16,6 +16,8 @@ from .errors import InputError
 
 __all__ = [
     "WaveGeneratorShape",
+    "ToothProfile",
+    "DctaParams",
     "ConingLaw",
     "Kinematics",
     "FitMethod",
@@ -40,6 +42,16 @@ class WaveGeneratorShape(StrEnum):
     COS2 = "cos2"
     FOUR_ROLLER = "four_roller"
     TABLE = "table"
+    ELLIPTICAL_CAM = "elliptical_cam"  # elliptical cam + flexible bearing (offset curve)
+    TWO_DISC = "two_disc"  # two eccentric discs, free ring between the wrap limits
+    MEASURED = "measured"  # w per angle per axial station (CSV)
+
+
+class ToothProfile(StrEnum):
+    """Flexspline tooth form."""
+
+    INVOLUTE = "involute"
+    DCTA = "dcta"  # double circular arc with common tangent
 
 
 class ConingLaw(StrEnum):
@@ -116,6 +128,55 @@ def _check_range(
 
 
 @dataclass(frozen=True)
+class DctaParams:
+    """Double-circular-arc common-tangent (DCTA) flexspline tooth, in the tooth frame S1.
+
+    The right flank, from the root up: a concave dedendum arc (radius ``rho_f``), a straight
+    common tangent through the pitch point ``(s / 2, r1 - r_m)`` inclined by ``pressure_angle``
+    from the tooth axis and ``h_l`` long (centred on the pitch point), and a convex addendum arc
+    (radius ``rho_a``).  Both arcs are tangent to the segment.  The flank runs from the root
+    line ``y = y_p - hf`` to the tip line ``y = y_p + ha`` (y_p = r1 - r_m).  Lengths are
+    coefficients times the module.
+
+    Attributes
+    ----------
+    pressure_angle : rad, inclination of the common tangent from the tooth axis.
+    addendum_coefficient, dedendum_coefficient : ha*, hf*.
+    addendum_arc_radius_coefficient, dedendum_arc_radius_coefficient : rho_a*, rho_f*.
+    tangent_length_coefficient : h_l*.
+    thickness_ratio : s / p at the pitch line (p = pi m).
+    """
+
+    pressure_angle: float = math.radians(20.0)
+    addendum_coefficient: float = 0.9
+    dedendum_coefficient: float = 1.0
+    addendum_arc_radius_coefficient: float = 1.2
+    dedendum_arc_radius_coefficient: float = 1.3
+    tangent_length_coefficient: float = 0.3
+    thickness_ratio: float = 0.5
+
+    def __post_init__(self) -> None:
+        k = "gear.dcta."
+        _check_range(
+            k + "pressure_angle_deg",
+            math.degrees(_number(k + "pressure_angle_deg", self.pressure_angle)),
+            5.0,
+            40.0,
+            unit="deg",
+        )
+        _check_range(k + "addendum_coefficient", self.addendum_coefficient, 0.2, 1.5)
+        _check_range(k + "dedendum_coefficient", self.dedendum_coefficient, 0.2, 1.8)
+        _check_range(
+            k + "addendum_arc_radius_coefficient", self.addendum_arc_radius_coefficient, 0.2, 5.0
+        )
+        _check_range(
+            k + "dedendum_arc_radius_coefficient", self.dedendum_arc_radius_coefficient, 0.2, 5.0
+        )
+        _check_range(k + "tangent_length_coefficient", self.tangent_length_coefficient, 0.0, 2.0)
+        _check_range(k + "thickness_ratio", self.thickness_ratio, 0.3, 0.7)
+
+
+@dataclass(frozen=True)
 class GearParams:
     """Tooth data of the flexspline (FS, external, z1 teeth) and circular spline (CS, z2 teeth).
 
@@ -167,9 +228,16 @@ class GearParams:
     circular_spline_root_radius: float | None = None
     circular_spline_radii_follow_shift: bool = True
     wave_count: int = 2
+    tooth_profile: ToothProfile = ToothProfile.INVOLUTE
+    dcta: DctaParams | None = None
 
     def __post_init__(self) -> None:
         k = "gear."
+        object.__setattr__(
+            self, "tooth_profile", _enum(ToothProfile, k + "tooth_profile", self.tooth_profile)
+        )
+        if self.tooth_profile is ToothProfile.DCTA and self.dcta is None:
+            object.__setattr__(self, "dcta", DctaParams())
         _check_range(
             k + "tooth_count_flexspline", self.tooth_count_flexspline, 20, 2000, integer=True
         )
@@ -286,6 +354,15 @@ class GearParams:
         m = self.module
         r1 = m * self.tooth_count_flexspline / 2.0
         r2 = m * self.tooth_count_circular_spline / 2.0
+        if self.tooth_profile is ToothProfile.DCTA and self.dcta is not None:
+            x = self.profile_shift_flexspline
+            ra = r1 + (self.dcta.addendum_coefficient + x) * m
+            return {
+                "r1": r1,
+                "r2": r2,
+                "rf1": r1 - (self.dcta.dedendum_coefficient - x) * m,
+                "ra1": self.flexspline_tip_radius if self.flexspline_tip_radius is not None else ra,
+            }
         rf1 = (
             r1
             - (
@@ -340,6 +417,12 @@ class GearGeometry:
     addendum_coefficient: float
     dedendum_clearance_coefficient: float
     wave_count: int
+    dcta: DctaParams | None = None
+
+    @property
+    def is_involute(self) -> bool:
+        """True for the involute FS tooth (whose CS is fitted with an involute)."""
+        return self.dcta is None
 
     @classmethod
     def from_params(cls, g: GearParams) -> GearGeometry:
@@ -358,6 +441,10 @@ class GearGeometry:
             if g.flexspline_form_radius is not None
             else rad["rf1"] + 0.2 * m
         )
+        if g.tooth_profile is ToothProfile.DCTA and g.dcta is not None:
+            s1 = g.dcta.thickness_ratio * math.pi * m
+            if g.flexspline_form_radius is None:
+                form = rad["rf1"] + 0.02 * m  # the whole flank is active
         return cls(
             z1=int(g.tooth_count_flexspline),
             z2=int(g.tooth_count_circular_spline),
@@ -377,6 +464,7 @@ class GearGeometry:
             addendum_coefficient=g.addendum_coefficient,
             dedendum_clearance_coefficient=g.dedendum_clearance_coefficient,
             wave_count=int(g.wave_count),
+            dcta=g.dcta if g.tooth_profile is ToothProfile.DCTA else None,
         )
 
     def cs_tip_radius(self, x2: float) -> float:
@@ -410,6 +498,18 @@ class WaveGeneratorParams:
         Material angles of a user shape table over one wave period [0, 2 pi / wave_count).
     table_values : tuple of float
         w / w0 at ``table_angles``; normalised so that the value at phi = 0 is 1.
+    bearing_thickness : float, mm
+        Elliptical cam: radial thickness of the flexible bearing; the neutral line is the cam
+        offset by ``bearing_thickness + half the FS wall`` (wall = 2 (rf1 - r_m)).
+    wrap_angle : float, rad
+        Two-disc cam: half angle over which the flexspline wraps each disc.
+    measured_positions : tuple of float, mm
+        Measured data: distances from the diaphragm of the axial stations.
+    measured_angles : tuple of float, rad
+        Measured data: material angles over one wave period [0, 2 pi / wave_count).
+    measured_w : tuple of tuples, mm
+        Measured data: w[station][angle]; the sections interpolate linearly between stations
+        and the coning law and w0* are not used.
     """
 
     shape: WaveGeneratorShape = WaveGeneratorShape.COS2
@@ -417,6 +517,11 @@ class WaveGeneratorParams:
     installation_angle: float = math.radians(30.0)
     table_angles: tuple[float, ...] = ()
     table_values: tuple[float, ...] = ()
+    bearing_thickness: float = 2.0
+    wrap_angle: float = math.radians(30.0)
+    measured_positions: tuple[float, ...] = ()
+    measured_angles: tuple[float, ...] = ()
+    measured_w: tuple[tuple[float, ...], ...] = ()
 
     def __post_init__(self) -> None:
         k = "wave_generator."
@@ -450,6 +555,26 @@ class WaveGeneratorParams:
                 _number(f"{k}table.w_rel[{i}]", v)
             if any(b <= a for a, b in zip(self.table_angles, self.table_angles[1:], strict=False)):
                 raise InputError(k + "table.phi_deg", "angles must increase strictly")
+        _check_range(k + "bearing_thickness_mm", self.bearing_thickness, 0.0, 50.0, unit="mm")
+        _check_range(
+            k + "wrap_angle_deg",
+            math.degrees(_number(k + "wrap_angle_deg", self.wrap_angle)),
+            5.0,
+            60.0,
+            unit="deg",
+            hint="the flexspline wraps each disc over +-wrap_angle about the major axis",
+        )
+        if self.shape is WaveGeneratorShape.MEASURED:
+            npos, nang = len(self.measured_positions), len(self.measured_angles)
+            if npos < 1 or nang < 8:
+                raise InputError(
+                    k + "measured_file",
+                    f"needs >= 1 axial station and >= 8 angles, got {npos} and {nang}",
+                )
+            if len(self.measured_w) != npos or any(len(r) != nang for r in self.measured_w):
+                raise InputError(
+                    k + "measured_file", "every axial station needs a w value at every angle"
+                )
 
 
 @dataclass(frozen=True)
@@ -468,6 +593,9 @@ class CupParams:
         1-based section in which w0 = w0* m; None: the middle section (N + 1) / 2 (N odd) or the
         middle of the face width.
     coning : ConingLaw
+    coning_pivot : float, mm
+        Distance from the diaphragm at which the straight generatrix has zero displacement
+        (0: the diaphragm itself); ``w0 ∝ (l - pivot)``.
     table_positions : tuple of float, mm
         Distances from the diaphragm of a user coning table.
     table_w0 : tuple of float, mm
@@ -481,6 +609,7 @@ class CupParams:
     coning: ConingLaw = ConingLaw.STRAIGHT
     table_positions: tuple[float, ...] = ()
     table_w0: tuple[float, ...] = ()
+    coning_pivot: float = 0.0
 
     def __post_init__(self) -> None:
         k = "cup."
@@ -494,6 +623,15 @@ class CupParams:
                 f"be shorter than the cup length {self.cup_length} mm",
             )
         _check_range(k + "section_count", self.section_count, 2, 101, integer=True)
+        _check_range(
+            k + "coning_pivot_mm",
+            self.coning_pivot,
+            None,
+            self.cup_length - self.face_width,
+            hi_open=True,
+            unit="mm",
+            hint="the pivot of the straight generatrix must lie below the toothed length",
+        )
         if self.reference_section is not None:
             _check_range(
                 k + "reference_section",

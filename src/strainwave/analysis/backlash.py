@@ -22,7 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..conventions import FloatArray
-from ..geometry.involute import InvoluteFlank, inv
+from ..conjugate.envelope import Flank
+from ..geometry.involute import inv
 from ..kinematics.motion import tooth_to_cs, wg_angle
 from ..kinematics.neutral_curve import NeutralCurve
 
@@ -46,6 +47,10 @@ class CircularSplineProfile:
     def theta2(self, side: int) -> float:
         return self.theta2_right if side > 0 else self.theta2_left
 
+    def normal_factor(self, radius: FloatArray, side: int) -> FloatArray:
+        """Normal distance per unit angle at R: the base radius (involutes are parallel)."""
+        return np.full(np.shape(radius), self.base_radius)
+
     def half_angle(self, radius: FloatArray, side: int) -> FloatArray:
         """eta(R) of the flank on ``side`` (rad), for R >= base radius."""
         t = np.sqrt(np.maximum((np.asarray(radius) / self.base_radius) ** 2 - 1.0, 0.0))
@@ -54,7 +59,7 @@ class CircularSplineProfile:
 
 def backlash_curves(
     curve: NeutralCurve,
-    flank: InvoluteFlank,
+    flank: Flank,
     phi: FloatArray,
     z1: int,
     z2: int,
@@ -98,7 +103,7 @@ def backlash_curves(
     space = np.round(centre * z2 / (2 * math.pi))
     zeta = (zeta - (2 * math.pi / z2) * space[:, None]) * side
     for k, prof in enumerate(profiles):
-        delta = prof.half_angle(r, side) - zeta  # (k, m)
+        delta = (prof.half_angle(r, side) - zeta) * prof.normal_factor(r, side)  # (k, m) mm
         inside = (r >= prof.tip_radius) & (r <= prof.root_radius)
         vals = np.where(inside, delta, np.inf)
         best = _refined_min(vals, t)
@@ -112,7 +117,7 @@ def backlash_curves(
                 w = (bound - r0) / (r1 - r0)
                 d = delta[rows, cols] * (1 - w) + delta[rows, cols + 1] * w
                 np.minimum.at(best, rows, d)
-        out[k, idx] = prof.base_radius * best
+        out[k, idx] = best
     return out
 
 

@@ -16,7 +16,14 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..params import AnalysisParams, CupParams, DesignParams, GearParams, WaveGeneratorParams
+from ..params import (
+    AnalysisParams,
+    CupParams,
+    DctaParams,
+    DesignParams,
+    GearParams,
+    WaveGeneratorParams,
+)
 
 __all__ = [
     "load_config",
@@ -60,12 +67,26 @@ _GEAR: dict[str, tuple[str, Conv]] = {
     "circular_spline_root_radius_mm": ("circular_spline_root_radius", _same),
     "circular_spline_radii_follow_shift": ("circular_spline_radii_follow_shift", _same),
     "wave_count": ("wave_count", _same),
+    "tooth_profile": ("tooth_profile", _same),
+    "dcta": ("dcta", _same),
+}
+_DCTA: dict[str, tuple[str, Conv]] = {
+    "pressure_angle_deg": ("pressure_angle", _deg),
+    "addendum_coefficient": ("addendum_coefficient", _same),
+    "dedendum_coefficient": ("dedendum_coefficient", _same),
+    "addendum_arc_radius_coefficient": ("addendum_arc_radius_coefficient", _same),
+    "dedendum_arc_radius_coefficient": ("dedendum_arc_radius_coefficient", _same),
+    "tangent_length_coefficient": ("tangent_length_coefficient", _same),
+    "thickness_ratio": ("thickness_ratio", _same),
 }
 _WG: dict[str, tuple[str, Conv]] = {
     "shape": ("shape", _same),
     "deformation_coefficient": ("deformation_coefficient", _same),
     "installation_angle_deg": ("installation_angle", _deg),
     "table": ("table", _same),
+    "bearing_thickness_mm": ("bearing_thickness", _same),
+    "wrap_angle_deg": ("wrap_angle", _deg),
+    "measured_file": ("measured_file", _same),
 }
 _CUP: dict[str, tuple[str, Conv]] = {
     "cup_length_mm": ("cup_length", _same),
@@ -74,6 +95,7 @@ _CUP: dict[str, tuple[str, Conv]] = {
     "reference_section": ("reference_section", _same),
     "coning": ("coning", _same),
     "coning_table": ("coning_table", _same),
+    "coning_pivot_mm": ("coning_pivot", _same),
 }
 _AN: dict[str, tuple[str, Conv]] = {
     "kinematics": ("kinematics", _same),
@@ -93,14 +115,17 @@ def _unknown(path: str, key: str, valid: set[str] | dict) -> InputError:
     return InputError(f"{path}{key}", f"unknown key{hint}")
 
 
-def _section(data: dict, name: str, spec: dict[str, tuple[str, Conv]]) -> dict[str, Any]:
+def _section(
+    data: dict, name: str, spec: dict[str, tuple[str, Conv]], prefix: str = ""
+) -> dict[str, Any]:
     raw = data.get(name, {})
     if not isinstance(raw, dict):
-        raise InputError(name, f"must be a table ([{name}]), got {type(raw).__name__}")
+        raise InputError(prefix + name, f"must be a table ([{prefix}{name}]), got "
+                         f"{type(raw).__name__}")
     out: dict[str, Any] = {}
     for key, value in raw.items():
         if key not in spec:
-            raise _unknown(f"{name}.", key, spec)
+            raise _unknown(f"{prefix}{name}.", key, spec)
         field_name, conv = spec[key]
         out[field_name] = conv(value)
     return out
@@ -118,8 +143,11 @@ def _pairs(path: str, table: Any, keys: tuple[str, str]) -> tuple[tuple, tuple]:
     return tuple(a), tuple(b)
 
 
-def params_from_dict(data: dict[str, Any]) -> DesignParams:
-    """Validate a parsed design file (see ``strainwave examples --show seed-L80``)."""
+def params_from_dict(data: dict[str, Any], base_dir: Path | None = None) -> DesignParams:
+    """Validate a parsed design file (see ``strainwave examples --show seed-L80``).
+
+    ``base_dir`` resolves relative file names (``wave_generator.measured_file``).
+    """
     for key in data:
         if key not in _TOP:
             raise _unknown("", key, _TOP)
@@ -131,6 +159,14 @@ def params_from_dict(data: dict[str, Any]) -> DesignParams:
         ang, val = _pairs("wave_generator.table", wg.pop("table"), ("phi_deg", "w_rel"))
         wg["table_angles"] = tuple(_deg(a) for a in ang)
         wg["table_values"] = val
+    if "dcta" in gear:
+        gear["dcta"] = DctaParams(**_section({"dcta": gear["dcta"]}, "dcta", _DCTA,
+                                             prefix="gear."))
+    if "measured_file" in wg:
+        f = wg.pop("measured_file")
+        if not isinstance(f, str):
+            raise InputError("wave_generator.measured_file", "must be a file name (string)")
+        wg.update(read_measured_csv(Path(base_dir or ".") / f))
     if "coning_table" in cup:
         pos, w0 = _pairs("cup.coning_table", cup.pop("coning_table"), ("position_mm", "w0_mm"))
         cup["table_positions"], cup["table_w0"] = pos, w0
@@ -161,13 +197,51 @@ def _check_fields(cls: type, values: dict[str, Any]) -> None:
             raise InputError(k, "internal: no such parameter")
 
 
-def loads_config(text: str, source: str = "<string>") -> DesignParams:
-    """Parse and validate TOML text."""
+def loads_config(
+    text: str, source: str = "<string>", base_dir: Path | None = None
+) -> DesignParams:
+    """Parse and validate TOML text (``base_dir`` resolves relative file names)."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(source, f"not valid TOML: {exc}") from None
-    return params_from_dict(data)
+    return params_from_dict(data, base_dir)
+
+
+def read_measured_csv(path: Path) -> dict[str, Any]:
+    """Measured WG data: CSV with a header ``position_mm,phi_deg,w_mm`` (any row order).
+
+    Every axial station must list the same angles (one wave period, [0, 360/waves) deg).
+    """
+    import csv
+
+    key = "wave_generator.measured_file"
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            rows = list(csv.DictReader(fh))
+    except OSError as exc:
+        raise InputError(key, f"cannot read {str(path)!r}: {exc.strerror}") from None
+    need = {"position_mm", "phi_deg", "w_mm"}
+    if not rows or not need <= set(rows[0]):
+        raise InputError(key, f"{path.name}: needs the columns {sorted(need)}")
+    table: dict[float, dict[float, float]] = {}
+    for i, row in enumerate(rows, start=2):
+        try:
+            p, a, w = (float(row[c]) for c in ("position_mm", "phi_deg", "w_mm"))
+        except (TypeError, ValueError):
+            raise InputError(key, f"{path.name} line {i}: not a number") from None
+        table.setdefault(p, {})[a] = w
+    positions = sorted(table)
+    angles = sorted(table[positions[0]])
+    for p in positions:
+        if sorted(table[p]) != angles:
+            raise InputError(key, f"{path.name}: station {p:g} mm has other angles than "
+                             f"station {positions[0]:g} mm")
+    return {
+        "measured_positions": tuple(positions),
+        "measured_angles": tuple(math.radians(a) for a in angles),
+        "measured_w": tuple(tuple(table[p][a] for a in angles) for p in positions),
+    }
 
 
 def load_config(path: str | Path) -> DesignParams:
@@ -177,7 +251,7 @@ def load_config(path: str | Path) -> DesignParams:
         text = p.read_text(encoding="utf-8")
     except OSError as exc:
         raise InputError("CONFIG", f"cannot read {str(p)!r}: {exc.strerror}") from None
-    return loads_config(text, str(p))
+    return loads_config(text, str(p), p.parent)
 
 
 def preset_names() -> list[str]:
@@ -198,4 +272,5 @@ def preset_text(name: str) -> str:
 
 def load_preset(name: str) -> DesignParams:
     """DesignParams of a built-in preset."""
-    return loads_config(preset_text(name), f"preset {name}")
+    base = Path(str(resources.files("strainwave") / "presets"))
+    return loads_config(preset_text(name), f"preset {name}", base)

@@ -12,10 +12,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from ..conventions import FloatArray
-from ..errors import ConvergenceError
+from .arclength import ArcLengthMap
 from .shapes import ShapeFunction
 
 __all__ = ["CurveFrame", "NeutralCurve", "FirstOrderCurve", "ExactCurve", "RigidCircle"]
@@ -126,41 +125,17 @@ class ExactCurve(NeutralCurve):
         self.shape = shape
         self.w0 = w0
         self.neutral_radius = neutral_radius
-        self._polish = polish_steps
-        psi = np.linspace(0.0, 2 * math.pi, samples + 1)
-        speed = self._speed(psi)
-        spl = CubicSpline(psi, speed, bc_type="periodic")
-        self._arc = spl.antiderivative()
-        total = float(self._arc(2 * math.pi))
-        self.stretch = total / (2 * math.pi * neutral_radius) - 1.0
-        self._scale = 1.0 / neutral_radius
-        self._turn = total * self._scale  # material angle of one turn of the curve
-        phi = self._scale * np.asarray(self._arc(psi))
-        self._inverse = CubicSpline(phi, psi)
+        self._map = ArcLengthMap(self._speed, 1.0 / neutral_radius, samples, polish_steps)
+        self.stretch = self._map.total_length / (2 * math.pi * neutral_radius) - 1.0
 
     def _speed(self, psi: FloatArray) -> FloatArray:
         rho = self.neutral_radius + self.w0 * self.shape.value(psi)
         drho = self.w0 * self.shape.value(psi, 1)
         return np.sqrt(rho * rho + drho * drho)
 
-    def _phi_of_psi(self, psi: FloatArray) -> FloatArray:
-        k = np.floor(psi / (2 * math.pi))
-        r = psi - 2 * math.pi * k
-        return self._turn * k + self._scale * np.asarray(self._arc(r))
-
     def psi_of_phi(self, phi: FloatArray) -> FloatArray:
         """Polar angle of the material point phi (inverse of the arc-length map)."""
-        phi = np.asarray(phi, dtype=float)
-        k = np.floor(phi / self._turn)
-        r = phi - self._turn * k
-        psi = np.asarray(self._inverse(r)) + 2 * math.pi * k
-        for _ in range(self._polish):
-            res = self._phi_of_psi(psi) - phi
-            psi = psi - res / (self._scale * self._speed(psi))
-        res = np.max(np.abs(self._phi_of_psi(psi) - phi), initial=0.0)
-        if res > 1e-11:
-            raise ConvergenceError(f"arc-length inversion residual {res:.2e} rad > 1e-11 rad")
-        return psi
+        return self._map.param_of(phi)
 
     def frame(self, phi: FloatArray) -> CurveFrame:
         psi = self.psi_of_phi(phi)
@@ -168,7 +143,7 @@ class ExactCurve(NeutralCurve):
         rho = self.neutral_radius + w0 * self.shape.value(psi)
         r1 = w0 * self.shape.value(psi, 1)
         r2 = w0 * self.shape.value(psi, 2)
-        dpsi = 1.0 / (self._scale * np.sqrt(rho * rho + r1 * r1))
+        dpsi = 1.0 / (self._map.scale * np.sqrt(rho * rho + r1 * r1))
         nu = psi - np.arctan2(r1, rho)
         dnu_dpsi = 1.0 - (r2 * rho - r1 * r1) / (rho * rho + r1 * r1)
         return _polar_frame(rho, r1 * dpsi, psi, dpsi, nu, dnu_dpsi * dpsi)

@@ -1,0 +1,140 @@
+"""The CS flank as the conjugate itself (for non-involute FS teeth such as DCTA).
+
+The zero-backlash CS flank at radius R is the boundary of the region swept by the FS flank:
+``eta(R) = max over tooth positions of zeta_FS(R, phi)``.  Where the envelope exists this *is*
+the envelope; beyond it the boundary is the path of the FS tip corner, which completes the
+flank towards the CS root exactly as a generating cutter would.  Above the highest radius the
+FS reaches, the flank continues radially to the root circle.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.interpolate import PchipInterpolator
+
+from ..conventions import FloatArray
+from ..errors import GeometryError
+from ..kinematics.motion import tooth_to_cs, wg_angle
+from ..kinematics.neutral_curve import NeutralCurve
+
+__all__ = ["ConjugateProfile", "swept_flank"]
+
+
+def swept_flank(curve: NeutralCurve, flank: object, z1: int, z2: int, radii: FloatArray,
+                phi: FloatArray, flank_samples: int = 600) -> tuple[FloatArray, FloatArray]:
+    """Boundary of the region swept by one FS flank at ``radii`` (CS frame, space 0).
+
+    Returns ``(eta, reached)``: the largest angle towards the flank side reached at each radius
+    (rad; refined by a parabola through the best sample and its neighbours in phi) and a mask
+    of the radii the flank reaches at all.
+    """
+    radii = np.asarray(radii, dtype=float)
+    z = _zeta_rows(curve, flank, z1, z2, phi, radii, flank_samples)
+    best = np.argmax(z, axis=0)
+    cols = np.arange(radii.size)
+    eta = z[best, cols]
+    reached = np.isfinite(eta)
+    # refine each radius on finer local phi grids around its best sample (the maximum can sit
+    # between samples, e.g. where only a narrow range of positions reaches that radius)
+    phi_best = phi[best]
+    width = float(np.max(np.diff(phi))) if phi.size > 1 else 1e-3
+    for _ in range(3):
+        offs = np.linspace(-width, width, 21)
+        cand = phi_best[reached][:, None] + offs[None, :]  # (k, 21)
+        zz = np.full(cand.shape, -np.inf)
+        rr = radii[reached]
+        for j in range(cand.shape[1]):
+            zz[:, j] = _zeta_at(curve, flank, z1, z2, cand[:, j], rr, flank_samples)
+        k = np.argmax(zz, axis=1)
+        better = zz[np.arange(k.size), k]
+        upd = better > eta[reached]
+        idx = np.nonzero(reached)[0]
+        eta[idx[upd]] = better[upd]
+        phi_best[idx[upd]] = cand[np.arange(k.size), k][upd]
+        width /= 10.0
+    return eta, reached
+
+
+def _transform(curve: NeutralCurve, flank: object, z1: int, z2: int, phi: FloatArray,
+               flank_samples: int) -> tuple[FloatArray, FloatArray]:
+    side = flank.side  # type: ignore[attr-defined]
+    t = flank.samples(flank_samples)  # type: ignore[attr-defined]
+    frame = curve.frame(phi)
+    phi_h = wg_angle(phi, z1, z2)
+    x = tooth_to_cs(frame, phi_h, flank.points(t))  # type: ignore[attr-defined]
+    r = np.hypot(x[..., 0], x[..., 1])
+    centre = phi_h + frame.polar_angle
+    space = np.round(centre * z2 / (2 * math.pi))
+    zeta = (np.arctan2(x[..., 0], x[..., 1]) - (2 * math.pi / z2) * space[:, None]) * side
+    if np.any(np.diff(r, axis=1) <= 0):
+        raise GeometryError("the FS flank is not radially monotone in the CS frame")
+    return r, zeta
+
+
+def _zeta_rows(curve: NeutralCurve, flank: object, z1: int, z2: int, phi: FloatArray,
+               radii: FloatArray, flank_samples: int) -> FloatArray:
+    """(n_phi, n_radii) angle of the flank at each radius for each position (-inf: not reached)."""
+    r, zeta = _transform(curve, flank, z1, z2, phi, flank_samples)
+    z = np.full((phi.size, radii.size), -np.inf)
+    for i in range(phi.size):
+        ok = (radii >= r[i, 0]) & (radii <= r[i, -1])
+        if ok.any():
+            z[i, ok] = np.interp(radii[ok], r[i], zeta[i])
+    return z
+
+
+def _zeta_at(curve: NeutralCurve, flank: object, z1: int, z2: int, phi: FloatArray,
+             radii: FloatArray, flank_samples: int) -> FloatArray:
+    """Angle of the flank at ``radii[i]`` for position ``phi[i]`` (pairwise; -inf: not reached)."""
+    r, zeta = _transform(curve, flank, z1, z2, phi, flank_samples)
+    out = np.full(phi.size, -np.inf)
+    for i in range(phi.size):
+        if r[i, 0] <= radii[i] <= r[i, -1]:
+            out[i] = np.interp(radii[i], r[i], zeta[i])
+    return out
+
+
+@dataclass(frozen=True)
+class ConjugateProfile:
+    """A CS tooth space whose flanks are smooth curves ``eta_side(R)`` (PCHIP through samples).
+
+    Same interface as :class:`~strainwave.analysis.backlash.CircularSplineProfile`.
+    """
+
+    radii: FloatArray = field(repr=False)
+    eta_right: FloatArray = field(repr=False)
+    eta_left: FloatArray = field(repr=False)
+    tip_radius: float
+    root_radius: float
+    pitch_radius: float
+    pressure_angle: float
+    base_radius: float = math.nan
+
+    def _spline(self, side: int) -> PchipInterpolator:
+        return PchipInterpolator(self.radii, self.eta_right if side > 0 else self.eta_left,
+                                 extrapolate=True)
+
+    def half_angle(self, radius: FloatArray, side: int) -> FloatArray:
+        """eta(R) of the flank on ``side`` (rad)."""
+        return np.asarray(self._spline(side)(np.asarray(radius, dtype=float)))
+
+    def theta2(self, side: int) -> float:
+        """Half angle of the space on the pitch circle r2."""
+        return float(self.half_angle(np.array(self.pitch_radius), side))
+
+    @property
+    def theta2_right(self) -> float:
+        return self.theta2(1)
+
+    @property
+    def theta2_left(self) -> float:
+        return self.theta2(-1)
+
+    def normal_factor(self, radius: FloatArray, side: int) -> FloatArray:
+        """Normal distance per unit angle at R: ``R / sqrt(1 + (R eta'(R))^2)`` (mm/rad)."""
+        r = np.asarray(radius, dtype=float)
+        d = np.asarray(self._spline(side).derivative()(r))
+        return r / np.sqrt(1.0 + (r * d) ** 2)
