@@ -259,6 +259,33 @@ def _conjugate_section(
         eta[:first] = eta[first]
         etas[side] = eta
     prof = ConjugateProfile(radii, etas[1], etas[-1], ra2, rf2, geom.r2, geom.pressure_angle)
+    # where the envelope lies on the swept boundary it *is* the CS flank: use its (dense, exact)
+    # points as the nodes there, and the swept boundary elsewhere
+    coarse = {s: _on_boundary(curve, full[s], env[s], prof, geom, tol=2e-4) for s in (1, -1)}
+    nodes_r, nodes_e = {}, {}
+    for side in (1, -1):
+        e = coarse[side]
+        er, ea = e.radius, e.angle * side
+        inside = (er > ra2) & (er < rf2)
+        er, ea = er[inside], ea[inside]
+        if er.size >= 4:
+            lo, hi = er.min(), er.max()
+            out = (radii < lo - 1e-4) | (radii > hi + 1e-4)
+            rr = np.concatenate([radii[out], er])
+            ee = np.concatenate([etas[side][out], ea])
+            order = np.argsort(rr)
+            rr, ee = rr[order], ee[order]
+            keep = np.concatenate([[True], np.diff(rr) > 1e-9])
+            nodes_r[side], nodes_e[side] = rr[keep], ee[keep]
+        else:
+            nodes_r[side], nodes_e[side] = radii, etas[side]
+    common = np.unique(np.concatenate([nodes_r[1], nodes_r[-1]]))
+    prof = ConjugateProfile(
+        common,
+        _pchip(nodes_r[1], nodes_e[1], common),
+        _pchip(nodes_r[-1], nodes_e[-1], common),
+        ra2, rf2, geom.r2, geom.pressure_angle,
+    )
     env = {side: _on_boundary(curve, full[side], env[side], prof, geom) for side in (1, -1)}
     for side in (1, -1):
         e = env[side]
@@ -279,9 +306,19 @@ def _conjugate_section(
             "profile": prof}
 
 
+def _pchip(x: FloatArray, y: FloatArray, at: FloatArray) -> FloatArray:
+    from scipy.interpolate import PchipInterpolator
+
+    return np.asarray(PchipInterpolator(x, y, extrapolate=True)(at))
+
+
 def _on_boundary(
-    curve: NeutralCurve, flank: Any, env: EnvelopeResult, prof: ConjugateProfile,
-    geom: GearGeometry
+    curve: NeutralCurve,
+    flank: Any,
+    env: EnvelopeResult,
+    prof: ConjugateProfile,
+    geom: GearGeometry,
+    tol: float = 1e-5,
 ) -> EnvelopeResult:
     """Re-select the envelope roots: per flank parameter, the root lying on the swept boundary
     (the CS flank); parameters whose roots all lie inside the swept region are dropped (that
@@ -294,7 +331,7 @@ def _on_boundary(
     zeta = np.arctan2(x[:, 0], x[:, 1]) * flank.side
     inside = (r >= prof.tip_radius) & (r <= prof.root_radius)
     gap = np.where(inside, (prof.half_angle(r, flank.side) - zeta) * r, np.inf)
-    keep = np.abs(gap) <= 1e-5
+    keep = np.abs(gap) <= tol
     order = np.lexsort((np.abs(gap), t))
     first = np.ones(order.size, dtype=bool)
     first[1:] = t[order][1:] != t[order][:-1]
@@ -412,7 +449,8 @@ def design(
     step = 2 * half / n_phi
     active = fs_flanks(geom, geom.form_radius)
     full = fs_flanks(geom, max(geom.rf1, geom.rb1 * (1 + 1e-12)))
-    t_active = active[1].samples(an.flank_samples)
+    # the conjugate CS of a non-involute tooth is built on a 10x denser envelope
+    t_active = active[1].samples(an.flank_samples * (1 if geom.is_involute else 10))
     # a DCTA flank changes curvature at its joints: sample it 4x denser for the backlash
     n_backlash = an.flank_samples if geom.is_involute else 4 * an.flank_samples
     n = len(w0s)

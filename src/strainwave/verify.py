@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -207,3 +208,82 @@ def run_all() -> list[CaseResult]:
     for fn in CASES.values():
         out.extend(fn())
     return out
+
+
+def regenerate_flexspline(curve: NeutralCurve, profile: Any, g: GearGeometry, radii: FloatArray,
+                          phi: FloatArray, side: int = 1, cs_samples: int = 4000) -> FloatArray:
+    """Inverse motion: the FS flank generated back from the CS flank.
+
+    The CS flank points ``R (sin eta, cos eta)`` are mapped into the tooth frame S1 at every
+    position phi; the region the CS material sweeps there bounds the FS tooth, and its boundary
+    at each FS radius (about the FS centre) is the smallest angle from the tooth axis the CS
+    flank reaches.  Returns (k,) angles, rad, refined on finer local grids around the best
+    position (as :func:`strainwave.analysis.conjugate_profile.swept_flank`).
+    """
+    rr = np.linspace(profile.tip_radius, profile.root_radius, cs_samples)
+    eta = profile.half_angle(rr, side) * side
+    q = np.stack([rr * np.sin(eta), rr * np.cos(eta)], axis=-1)  # (n, 2) CS frame, space 0
+
+    def angles(ph: FloatArray, rad: FloatArray) -> FloatArray:
+        fr = curve.frame(ph)
+        phi_h = wg_angle(ph, g.z1, g.z2)
+        c0, s0 = np.cos(phi_h), np.sin(phi_h)
+        bx = fr.point[:, 0] * c0 + fr.point[:, 1] * s0
+        by = -fr.point[:, 0] * s0 + fr.point[:, 1] * c0
+        ang = phi_h + fr.normal_angle
+        # p = R(-ang) (q - B): R(-a)(x, y) = (x cos a - y sin a, x sin a + y cos a)
+        dx = q[None, :, 0] - bx[:, None]
+        dy = q[None, :, 1] - by[:, None]
+        ca, sa = np.cos(ang)[:, None], np.sin(ang)[:, None]
+        px = dx * ca - dy * sa
+        py = dx * sa + dy * ca + g.neutral_radius
+        r = np.hypot(px, py)
+        a = np.arctan2(px, py) * side
+        out = np.full((ph.size, rad.size), np.inf)
+        for i in range(ph.size):
+            order = np.argsort(r[i])
+            ri, ai = r[i][order], a[i][order]
+            ok = (rad >= ri[0]) & (rad <= ri[-1])
+            out[i, ok] = np.interp(rad[ok], ri, ai)
+        return out
+
+    radii = np.asarray(radii, dtype=float)
+    z = angles(phi, radii)
+    best = np.argmin(z, axis=0)
+    res = z[best, np.arange(radii.size)]
+    width = float(np.max(np.diff(phi)))
+    phib = phi[best]
+    for _ in range(4):
+        offs = np.linspace(-width, width, 21)
+        for k in range(radii.size):
+            zz = angles(phib[k] + offs, radii[k : k + 1])[:, 0]
+            j = int(np.argmin(zz))
+            if zz[j] < res[k]:
+                res[k], phib[k] = zz[j], phib[k] + offs[j]
+        width /= 10
+    return res
+
+
+def dcta_reciprocity(preset: str = "dcta-100-102", section: int = 3) -> tuple[float, float, int]:
+    """(max |envelope - brute-force sweep|, max |regenerated FS - original FS|, points), mm.
+
+    Both over the envelope points of the main contact zone (|phi| < 20 deg) of ``section``.
+    """
+    p = load_preset(preset)
+    r = design(p)
+    s = r.section(section)
+    g = r.geometry
+    env = s.envelope[1]
+    main = np.abs(env.phi) < math.radians(20)
+    t, rad_cs, ang_cs = env.t[main], env.radius[main], env.angle[main]
+    curve = section_curve(p, s.w0, position=s.axial_position)
+    lo, hi = float(env.phi[main].min()), float(env.phi[main].max())
+    phi = np.linspace(lo - 0.02, hi + 0.02, 20000)
+    zmax = swept_boundary(curve, g, rad_cs, t, phi)
+    dev_env = float(np.max(np.abs(rad_cs * (zmax - ang_cs))))
+    fl = fs_flanks(g, g.rf1)[1]
+    r_fs, a_fs = fl.polar(t)
+    phi2 = np.linspace(lo - 0.02, hi + 0.02, 2000)
+    regen = regenerate_flexspline(curve, s.profile, g, r_fs, phi2)
+    dev_fs = float(np.max(np.abs(r_fs * (regen - a_fs))))
+    return dev_env, dev_fs, int(main.sum())

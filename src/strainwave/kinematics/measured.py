@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from scipy.interpolate import CubicSpline
+
 from ..errors import InputError
 from ..params import WaveGeneratorParams
 from .shapes import TableShape
@@ -40,8 +42,9 @@ def measured_w0(wg: WaveGeneratorParams, waves: int, position: float) -> float:
     """Major-axis displacement w(0) of the section at ``position`` (mm)."""
     w = measured_w_at(wg, position)
     ang = np.asarray(wg.measured_angles)
-    shape = TableShape(ang, w, waves)
-    w0 = float(shape._spline(0.0))  # noqa: SLF001 - the spline's own value at phi = 0
+    period = 2 * np.pi / waves
+    spline = CubicSpline(np.append(ang, ang[0] + period), np.append(w, w[0]), bc_type="periodic")
+    w0 = float(spline(0.0))
     if w0 <= 0:
         raise InputError("wave_generator.measured_file",
                          f"w(0) = {w0:.4f} mm at l = {position:.2f} mm: the major axis must bulge out")
