@@ -261,7 +261,10 @@ def _conjugate_section(
     prof = ConjugateProfile(radii, etas[1], etas[-1], ra2, rf2, geom.r2, geom.pressure_angle)
     # where the envelope lies on the swept boundary it *is* the CS flank: use its (dense, exact)
     # points as the nodes there, and the swept boundary elsewhere
-    coarse = {s: _on_boundary(curve, full[s], env[s], prof, geom, tol=2e-4) for s in (1, -1)}
+    coarse = {
+        s: _on_boundary(curve, full[s], env[s], prof, geom, tol=2e-5, outside_tol=1e-3)
+        for s in (1, -1)
+    }
     nodes_r, nodes_e = {}, {}
     for side in (1, -1):
         e = coarse[side]
@@ -269,10 +272,31 @@ def _conjugate_section(
         inside = (er > ra2) & (er < rf2)
         er, ea = er[inside], ea[inside]
         if er.size >= 4:
-            lo, hi = er.min(), er.max()
-            out = (radii < lo - 1e-4) | (radii > hi + 1e-4)
-            rr = np.concatenate([radii[out], er])
-            ee = np.concatenate([etas[side][out], ea])
+            # keep the swept-grid nodes that are not surrounded by envelope nodes (the contact
+            # may cover several separate radius ranges)
+            srt = np.sort(er)
+            pos = np.clip(np.searchsorted(srt, radii), 1, srt.size - 1)
+            near = np.minimum(np.abs(radii - srt[pos - 1]), np.abs(radii - srt[pos]))
+            out = near > 3e-3
+            out[0] = out[-1] = True  # always keep the tip and root circles
+            # where an envelope range ends, the boundary turns into the path of the FS corner
+            # with a kink: grade extra swept nodes towards each end so that no interpolant cuts
+            # the corner (error ~ slope jump x spacing)
+            gaps = np.nonzero(np.diff(srt) > 3e-3)[0]
+            edges = np.concatenate([[srt[0]], srt[gaps], srt[gaps + 1], [srt[-1]]])
+            grade = 0.02 * 0.5 ** np.arange(16)
+            extra = np.concatenate([edges[:, None] - grade, edges[:, None] + grade]).ravel()
+            pos = np.clip(np.searchsorted(srt, extra), 1, srt.size - 1)
+            gap_e = np.minimum(np.abs(extra - srt[pos - 1]), np.abs(extra - srt[pos]))
+            extra = extra[(gap_e > 1e-6) & (extra > ra2) & (extra < rf2)]
+            inside_env = np.zeros(extra.size, dtype=bool)
+            for a_, b_ in zip(np.concatenate([[srt[0]], srt[gaps + 1]]),
+                              np.concatenate([srt[gaps], [srt[-1]]]), strict=True):
+                inside_env |= (extra > a_) & (extra < b_)
+            extra = np.unique(extra[~inside_env])
+            ex_eta, ex_ok = swept_flank(curve, full[side], geom.z1, geom.z2, extra, live)
+            rr = np.concatenate([radii[out], er, extra[ex_ok]])
+            ee = np.concatenate([etas[side][out], ea, ex_eta[ex_ok]])
             order = np.argsort(rr)
             rr, ee = rr[order], ee[order]
             keep = np.concatenate([[True], np.diff(rr) > 1e-9])
@@ -319,6 +343,7 @@ def _on_boundary(
     prof: ConjugateProfile,
     geom: GearGeometry,
     tol: float = 1e-5,
+    outside_tol: float | None = None,
 ) -> EnvelopeResult:
     """Re-select the envelope roots: per flank parameter, the root lying on the swept boundary
     (the CS flank); parameters whose roots all lie inside the swept region are dropped (that
@@ -331,7 +356,7 @@ def _on_boundary(
     zeta = np.arctan2(x[:, 0], x[:, 1]) * flank.side
     inside = (r >= prof.tip_radius) & (r <= prof.root_radius)
     gap = np.where(inside, (prof.half_angle(r, flank.side) - zeta) * r, np.inf)
-    keep = np.abs(gap) <= tol
+    keep = (gap <= tol) & (gap >= -(tol if outside_tol is None else outside_tol))
     order = np.lexsort((np.abs(gap), t))
     first = np.ones(order.size, dtype=bool)
     first[1:] = t[order][1:] != t[order][:-1]

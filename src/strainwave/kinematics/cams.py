@@ -57,6 +57,13 @@ class EllipticalCamCurve(NeutralCurve):
                 f"{neutral_radius:.3f} mm",
             )
         self.a = a
+        if not 4 * a < target < 2 * math.pi * a:
+            raise InputError(
+                "wave_generator.bearing_thickness_mm",
+                f"no elliptical cam with major semi-axis {a:.3f} mm keeps the neutral line's "
+                f"length 2 pi r_m with an offset of {delta:.3f} mm (bearing + half wall); the "
+                "bearing is too thick for this deformation",
+            )
         self.b = float(brentq(lambda b: ellipse_perimeter(a, b) - target, 1e-6 * a, a,
                               xtol=1e-14, rtol=1e-15))
         self._map = ArcLengthMap(self._speed, 1.0 / neutral_radius, samples)
