@@ -68,6 +68,16 @@ class Part:
     meta: dict = field(default_factory=dict)
 
 
+def _for_profile(geom, sampling: SamplingParams) -> SamplingParams:
+    """Non-involute flanks (DCTA and its conjugate) change curvature along the flank (arc
+    joints, the corner path): interpolate them through 4x as many points."""
+    if geom.is_involute or sampling.flank_points >= 65:
+        return sampling
+    from dataclasses import replace
+
+    return replace(sampling, flank_points=4 * sampling.flank_points - 3)
+
+
 def default_outer_radius(result: DesignResult) -> float:
     """Default CS blank outer radius: the largest root radius + 3 modules (mm)."""
     rf = max(s.profile.root_radius for s in result.sections)
@@ -137,6 +147,7 @@ def build_circular_spline(result: DesignResult, model: CircularSplineModel | str
         raise CadError(f"CS outer radius {ro:.4f} mm must exceed the root radius")
     profiles, zs, ruled = _cs_profiles(result, model)
     spaces = None if teeth is None else meshing_teeth(result, teeth, wg_angle, geom.z2)
+    sampling = _for_profile(geom, sampling)
     loops = [cs_loop(p, geom.z2, spaces, ro, sampling) for p in profiles]
     if spaces is None:
         outer = [cs_outer_loop(ro) for _ in zs]
@@ -177,6 +188,7 @@ def build_flexspline(result: DesignResult, *, wg_angle: float = 0.0, teeth: int 
     if teeth is not None:
         # tooth i sits in space i: centre the FS teeth on the same indices as the CS spaces
         tooth_idx = meshing_teeth(result, teeth, wg_angle, geom.z2)
+    sampling = _for_profile(geom, sampling)
     loops = [fs_loop(geom, c, wg_angle, tooth_idx, sampling) for c in curves]
     if tooth_idx is None:
         bores = [bore_loop(geom, c, wg_angle, sampling) for c in curves]
