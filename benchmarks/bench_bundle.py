@@ -57,8 +57,10 @@ def run_reference(result) -> float:
         for s in result.sections:
             fig = Figure()
             ax = fig.add_subplot()
-            ax.plot(result.phi, np.where(np.isfinite(s.flanks[1].backlash), s.flanks[1].backlash,
-                                         np.nan))
+            ax.plot(
+                result.phi,
+                np.where(np.isfinite(s.flanks[1].backlash), s.flanks[1].backlash, np.nan),
+            )
             fig.savefig(Path(tmp) / f"s{s.index}.png")
         return time.perf_counter() - t0
 
@@ -73,10 +75,14 @@ def main() -> int:
     times.append(run_bundle(result, text, stages))
     ref = statistics.median(run_reference(result) for _ in range(runs))
     med = statistics.median(times)
-    print(f"write_bundle(seed-L80): median {med:.2f} s over {runs} runs "
-          f"(min {min(times):.2f}, max {max(times):.2f}); target <= {TARGET_S:.0f} s")
-    print(f"simple reference (savetxt + {len(result.sections)} plain PNGs): {ref:.2f} s "
-          f"-> the bundle costs {med / ref:.1f}x the reference")
+    print(
+        f"write_bundle(seed-L80): median {med:.2f} s over {runs} runs "
+        f"(min {min(times):.2f}, max {max(times):.2f}); target <= {TARGET_S:.0f} s"
+    )
+    print(
+        f"simple reference (savetxt + {len(result.sections)} plain PNGs): {ref:.2f} s "
+        f"-> the bundle costs {med / ref:.1f}x the reference"
+    )
     groups: dict[str, float] = {}
     for k, v in stages.items():
         g = "profiles" if k.startswith("profiles") else k

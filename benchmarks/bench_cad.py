@@ -38,10 +38,13 @@ def main() -> int:
     from strainwave.design import design
     from strainwave.io.config import load_preset
 
-    t_ref, _ = _median(lambda: np.linalg.eigvalsh(np.random.default_rng(0).random((600, 600))
-                                                  + np.eye(600)), args.repeat)
+    t_ref, _ = _median(
+        lambda: np.linalg.eigvalsh(np.random.default_rng(0).random((600, 600)) + np.eye(600)),
+        args.repeat,
+    )
     t0 = time.perf_counter()
     from strainwave.cad import checks, occ, solids
+
     t_import = time.perf_counter() - t0
     p = load_preset("seed-L80")
     t_design, r = _median(lambda: design(p), args.repeat)
@@ -54,25 +57,34 @@ def main() -> int:
 
     t_cs, cs = _median(cs_step, args.repeat)
     t_fs, fs = _median(lambda: solids.build_flexspline(r), args.repeat)
-    t_screen, inter = _median(lambda: checks.mesh_interference(
-        fs.shape, cs.shape, checks.SCREEN_DEFLECTION), args.repeat)
+    t_screen, inter = _median(
+        lambda: checks.mesh_interference(fs.shape, cs.shape, checks.SCREEN_DEFLECTION), args.repeat
+    )
     k = 11
     cs_k = solids.build_circular_spline(r, "spatial", teeth=k)
     fs_k = solids.build_flexspline(r, teeth=k)
     teeth = range(-(k // 2), k // 2 + 1)
-    t_clear, sc = _median(lambda: checks.section_clearance(r, fs_k.shape, cs_k.shape, 5, teeth),
-                          args.repeat)
+    t_clear, sc = _median(
+        lambda: checks.section_clearance(r, fs_k.shape, cs_k.shape, 5, teeth), args.repeat
+    )
     core = checks.core_backlash(r, 5, sc.phi, 1)
     agree = float(np.max(np.abs(sc.clearance[1] - np.maximum(core, 0))))
-    t_exact, v_exact = _median(lambda: checks.exact_interference(
-        solids.build_flexspline(r, teeth=k, extra_rotation=math.radians(0.02)).shape,
-        cs_k.shape), 1)
+    t_exact, v_exact = _median(
+        lambda: checks.exact_interference(
+            solids.build_flexspline(r, teeth=k, extra_rotation=math.radians(0.02)).shape, cs_k.shape
+        ),
+        1,
+    )
     fine = checks.mesh_interference(fs_k.shape, cs_k.shape)["volume"]
     t_exact0, v_exact0 = _median(lambda: checks.exact_interference(fs_k.shape, cs_k.shape), 1)
     r50 = design(load_preset("seed-L50"))
     f50 = solids.build_flexspline(r50, teeth=k).shape
-    v50 = {m: checks.mesh_interference(f50, solids.build_circular_spline(r50, m, teeth=k).shape)
-           ["volume"] for m in ("planar", "spatial")}
+    v50 = {
+        m: checks.mesh_interference(f50, solids.build_circular_spline(r50, m, teeth=k).shape)[
+            "volume"
+        ]
+        for m in ("planar", "spatial")
+    }
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # kB -> MB (Linux)
     rows = [
         ("reference: numpy eigvalsh 600x600", t_ref, None),
@@ -90,13 +102,16 @@ def main() -> int:
         print(f"  {name:<52s} {t:8.3f} s {tgt}")
     print(f"  {'peak resident memory':<52s} {peak:8.0f} MB (target <= 2048 MB)")
     print(f"  full-model mesh interference, spatial design: {inter['volume']:.3e} mm^3")
-    print(f"  {k}-tooth sector mesh (0.2 um) interference, spatial: {fine:.3e} mm^3; exact "
-          f"{v_exact0:.3e} mm^3 ({t_exact0:.1f} s)")
+    print(
+        f"  {k}-tooth sector mesh (0.2 um) interference, spatial: {fine:.3e} mm^3; exact "
+        f"{v_exact0:.3e} mm^3 ({t_exact0:.1f} s)"
+    )
     print(f"  exact sector interference, FS turned 0.02 deg: {v_exact:.4f} mm^3")
-    print(f"  seed-L50 {k}-tooth sectors, mesh: planar CS {v50['planar']:.4f} mm^3, spatial CS "
-          f"{v50['spatial']:.3e} mm^3")
-    print(f"  section-5 clearance vs core backlash, right flank: max |diff| = "
-          f"{agree * 1e3:.3f} um")
+    print(
+        f"  seed-L50 {k}-tooth sectors, mesh: planar CS {v50['planar']:.4f} mm^3, spatial CS "
+        f"{v50['spatial']:.3e} mm^3"
+    )
+    print(f"  section-5 clearance vs core backlash, right flank: max |diff| = {agree * 1e3:.3f} um")
     print(f"  CS volume {occ.volume(cs.shape):.3f} mm^3, FS volume {occ.volume(fs.shape):.3f} mm^3")
     return 0
 

@@ -45,10 +45,14 @@ def _rows(path: Path) -> list[dict[str, str]]:
 
 # --- manifest -------------------------------------------------------------------------------
 
+
 def test_manifest_lists_every_file_with_size_and_hash(bundle):
     data = json.loads((bundle / MANIFEST_NAME).read_text(encoding="utf-8"))
-    present = sorted(p.relative_to(bundle).as_posix() for p in bundle.rglob("*")
-                     if p.is_file() and p.name != MANIFEST_NAME)
+    present = sorted(
+        p.relative_to(bundle).as_posix()
+        for p in bundle.rglob("*")
+        if p.is_file() and p.name != MANIFEST_NAME
+    )
     assert [f["path"] for f in data["files"]] == present
     for f in data["files"]:
         p = bundle / f["path"]
@@ -73,12 +77,19 @@ def test_manifest_detects_a_changed_file(bundle, tmp_path):
 
 def test_bundle_has_the_declared_files(bundle, seed80):
     n = len(seed80.sections)
-    expected = {"report.html", "results.json", "tables/sections.csv", "tables/backlash_map.csv",
-                "tables/engaged_pairs.csv", "profiles/cs_ring_section_05.dxf",
-                "profiles/cs_ring_section_05.csv"}
+    expected = {
+        "report.html",
+        "results.json",
+        "tables/sections.csv",
+        "tables/backlash_map.csv",
+        "tables/engaged_pairs.csv",
+        "profiles/cs_ring_section_05.dxf",
+        "profiles/cs_ring_section_05.csv",
+    }
     for k in range(1, n + 1):
-        expected |= {f"profiles/section_{k:02d}{s}" for s in (".dxf", "_fitted.csv",
-                                                              "_conjugate.csv")}
+        expected |= {
+            f"profiles/section_{k:02d}{s}" for s in (".dxf", "_fitted.csv", "_conjugate.csv")
+        }
     for f in FIGURES:
         expected |= {f"plots/{f.stem}.svg", f"plots/{f.stem}.png"}
     present = {p.relative_to(bundle).as_posix() for p in bundle.rglob("*") if p.is_file()}
@@ -86,6 +97,7 @@ def test_bundle_has_the_declared_files(bundle, seed80):
 
 
 # --- tables ---------------------------------------------------------------------------------
+
 
 def test_tables_agree_with_the_result(bundle, seed80):
     sec = _rows(bundle / "tables" / "sections.csv")
@@ -107,6 +119,7 @@ def test_tables_agree_with_the_result(bundle, seed80):
 
 
 # --- DXF ------------------------------------------------------------------------------------
+
 
 def _layer(msp, kind: str, layer: str) -> list:
     return [e for e in msp.query(kind) if e.dxf.layer == layer]
@@ -132,13 +145,21 @@ def test_section_dxf_reads_back_and_matches_csv(bundle, seed80, k):
     conj = _rows(bundle / f"profiles/section_{k:02d}_conjugate.csv")
     for side, name in ((1, "right"), (-1, "left")):
         layer = f"CS_CONJUGATE_{name.upper()}"
-        pts = np.array([(p.dxf.location.x, p.dxf.location.y)
-                        for p in _layer(msp, "POINT", layer)])
+        pts = np.array([(p.dxf.location.x, p.dxf.location.y) for p in _layer(msp, "POINT", layer)])
         ref = np.array([[float(r["x_mm"]), float(r["y_mm"])] for r in conj if r["flank"] == name])
         assert pts.shape == ref.shape == (seed80.section(k).envelope[side].points.shape[0], 2)
         assert np.max(np.abs(pts - ref)) < 1e-6
-        assert np.max(np.abs(ref - seed80.section(k).envelope[side].points[
-            np.argsort(seed80.section(k).envelope[side].radius)])) < 1e-6
+        assert (
+            np.max(
+                np.abs(
+                    ref
+                    - seed80.section(k)
+                    .envelope[side]
+                    .points[np.argsort(seed80.section(k).envelope[side].radius)]
+                )
+            )
+            < 1e-6
+        )
         assert len(_layer(msp, "LWPOLYLINE", layer)) == 1
     assert len(_layer(msp, "ARC", "CS_REFERENCE")) == 2
 
@@ -175,12 +196,12 @@ def test_ring_dxf_is_one_closed_outline_matching_csv(bundle, seed80):
 
 # --- determinism ----------------------------------------------------------------------------
 
+
 def test_same_input_gives_byte_identical_files(bundle, seed80, tmp_path):
     again = tmp_path / "again"
     _write(seed80, again)
     files = sorted(p.relative_to(bundle).as_posix() for p in bundle.rglob("*") if p.is_file())
-    assert files == sorted(p.relative_to(again).as_posix() for p in again.rglob("*")
-                           if p.is_file())
+    assert files == sorted(p.relative_to(again).as_posix() for p in again.rglob("*") if p.is_file())
     differ = [f for f in files if (bundle / f).read_bytes() != (again / f).read_bytes()]
     assert differ in ([], [MANIFEST_NAME])
     m1 = json.loads((bundle / MANIFEST_NAME).read_text(encoding="utf-8"))
@@ -191,6 +212,7 @@ def test_same_input_gives_byte_identical_files(bundle, seed80, tmp_path):
 
 
 # --- checks and failure isolation -----------------------------------------------------------
+
 
 def test_checks_have_codes_and_statuses(seed80):
     checks = design_checks(seed80)
@@ -228,9 +250,18 @@ def test_a_failing_figure_keeps_the_numerical_results(seed80, tmp_path, monkeypa
 # --- a real browser -------------------------------------------------------------------------
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         "--hide-scrollbars", "--virtual-time-budget=10000"]
+FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--hide-scrollbars",
+    "--virtual-time-budget=10000",
+]
 
 
 @pytest.mark.browser
@@ -238,8 +269,9 @@ FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-
 def test_report_renders_in_chromium(bundle, seed80, tmp_path):
     url = (bundle / "report.html").resolve().as_uri()
     common = [CHROMIUM, *FLAGS, f"--user-data-dir={tmp_path / 'profile'}"]
-    dom = subprocess.run([*common, "--dump-dom", url], capture_output=True, text=True,
-                         timeout=180, check=True).stdout
+    dom = subprocess.run(
+        [*common, "--dump-dom", url], capture_output=True, text=True, timeout=180, check=True
+    ).stdout
     m = re.search(r'<p id="render-check"([^>]*)>', dom)
     assert m, "render-check marker missing from the DOM"
     attrs = dict(re.findall(r'([\w-]+)="([^"]*)"', m.group(1)))
@@ -253,6 +285,10 @@ def test_report_renders_in_chromium(bundle, seed80, tmp_path):
         w, h = map(int, wh.split("x"))
         assert w >= 600 and h >= 300
     shot = bundle.parent / "report-screenshot.png"
-    subprocess.run([*common, "--window-size=1280,2400", f"--screenshot={shot}", url],
-                   capture_output=True, timeout=180, check=True)
+    subprocess.run(
+        [*common, "--window-size=1280,2400", f"--screenshot={shot}", url],
+        capture_output=True,
+        timeout=180,
+        check=True,
+    )
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 20_000

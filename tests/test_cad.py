@@ -47,10 +47,12 @@ def l50():
 @pytest.fixture(scope="module")
 def sector80(l80):
     r = l80[1]
-    return {"cs": solids.build_circular_spline(r, "spatial", teeth=K),
-            "ruled": solids.build_circular_spline(r, "ruled", teeth=K),
-            "planar": solids.build_circular_spline(r, "planar", teeth=K),
-            "fs": solids.build_flexspline(r, teeth=K)}
+    return {
+        "cs": solids.build_circular_spline(r, "spatial", teeth=K),
+        "ruled": solids.build_circular_spline(r, "ruled", teeth=K),
+        "planar": solids.build_circular_spline(r, "planar", teeth=K),
+        "fs": solids.build_flexspline(r, teeth=K),
+    }
 
 
 @pytest.fixture(scope="module")
@@ -62,9 +64,11 @@ def full_cs(l80, tmp_path_factory):
 
 
 def test_import_strainwave_does_not_load_cad_stack():
-    code = ("import sys, strainwave, strainwave.design, strainwave.io.config;"
-            "bad=[m for m in ('OCP','build123d','trimesh','manifold3d') if m in sys.modules];"
-            "print(bad); raise SystemExit(1 if bad else 0)")
+    code = (
+        "import sys, strainwave, strainwave.design, strainwave.io.config;"
+        "bad=[m for m in ('OCP','build123d','trimesh','manifold3d') if m in sys.modules];"
+        "print(bad); raise SystemExit(1 if bad else 0)"
+    )
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert res.returncode == 0, res.stdout
 
@@ -179,8 +183,7 @@ def test_section_clearance_matches_core_backlash(l80, sector80, section):
 def test_ruled_vs_spatial_profiles_and_solids_agree(l80, sector80, section):
     r = l80[1]
     a = checks.section_clearance(r, sector80["fs"].shape, sector80["cs"].shape, section, TEETH)
-    b = checks.section_clearance(r, sector80["fs"].shape, sector80["ruled"].shape, section,
-                                 TEETH)
+    b = checks.section_clearance(r, sector80["fs"].shape, sector80["ruled"].shape, section, TEETH)
     for side in (1, -1):
         d = checks.ruled_backlash_difference(r, section, a.phi, side)
         assert np.abs(d["spatial_check"]).max() < 5e-4
@@ -196,8 +199,13 @@ def test_run_cad_writes_files_and_is_atomic(l80, tmp_path, monkeypatch):
     seen = []
     files = run_cad(p, r, tmp_path / "out", teeth=3, progress=lambda d, t, s: seen.append(d))
     names = {f.name for f in files}
-    for n in ("circular_spline", "circular_spline_ruled", "circular_spline_planar",
-              "flexspline", "wave_generator"):
+    for n in (
+        "circular_spline",
+        "circular_spline_ruled",
+        "circular_spline_planar",
+        "flexspline",
+        "wave_generator",
+    ):
         assert f"{n}.step" in names and f"{n}.stl" in names
     assert "assembly.step" in names
     assert all(f.exists() and f.stat().st_size > 0 for f in files)

@@ -24,8 +24,13 @@ K = 7
 
 @pytest.mark.parametrize(
     "name",
-    ["dcta-100-102", "seed-L80-elliptical-cam", "seed-L80-two-disc", "seed-L80-measured",
-     "seed-L80-four-roller"],
+    [
+        "dcta-100-102",
+        "seed-L80-elliptical-cam",
+        "seed-L80-two-disc",
+        "seed-L80-measured",
+        "seed-L80-four-roller",
+    ],
 )
 def test_solids_for_every_model(name):
     r = design(load_preset(name))

@@ -63,14 +63,17 @@ def test_dcta_flank_is_simple_and_within_its_radii():
     assert np.all(a > 0) and np.all(a < math.pi / G.z1)  # inside the tooth's half pitch
 
 
-@pytest.mark.parametrize("key,value,message", [
-    ("addendum_arc_radius_coefficient", 0.3, "does not reach the tip circle|pointed"),
-    ("dedendum_arc_radius_coefficient", 0.3, "does not reach the root circle"),
-    ("tangent_length_coefficient", 1.9, "tangent ends at radius"),
-    ("thickness_ratio", 0.69, "flanks of neighbouring teeth cross|pointed"),
-    ("pressure_angle_deg", 50, r"pressure_angle_deg: got 50"),
-    ("rho_a", 1.0, r"gear\.dcta\.rho_a: unknown key"),
-])
+@pytest.mark.parametrize(
+    "key,value,message",
+    [
+        ("addendum_arc_radius_coefficient", 0.3, "does not reach the tip circle|pointed"),
+        ("dedendum_arc_radius_coefficient", 0.3, "does not reach the root circle"),
+        ("tangent_length_coefficient", 1.9, "tangent ends at radius"),
+        ("thickness_ratio", 0.69, "flanks of neighbouring teeth cross|pointed"),
+        ("pressure_angle_deg", 50, r"pressure_angle_deg: got 50"),
+        ("rho_a", 1.0, r"gear\.dcta\.rho_a: unknown key"),
+    ],
+)
 def test_dcta_bad_input(key, value, message):
     text = preset_text("dcta-100-102")
     lines = [ln for ln in text.splitlines() if not ln.startswith(key + " ")]
@@ -133,8 +136,12 @@ def test_elliptical_cam_is_inextensible_and_has_w0():
     h = 1e-6
     f0, f1 = cam.frame(phi - h), cam.frame(phi + h)
     assert np.max(np.abs((f1.point - f0.point) / (2 * h) - cam.frame(phi).d_point)) < 1e-6
-    assert np.max(np.abs((f1.normal_angle - f0.normal_angle) / (2 * h)
-                         - cam.frame(phi).d_normal_angle)) < 1e-6
+    assert (
+        np.max(
+            np.abs((f1.normal_angle - f0.normal_angle) / (2 * h) - cam.frame(phi).d_normal_angle)
+        )
+        < 1e-6
+    )
 
 
 def test_elliptical_cam_close_to_cos2():
@@ -213,28 +220,36 @@ def test_coning_pivot_closed_form():
         replace(SEED.cup, coning_pivot=75.0)
 
 
-@pytest.mark.parametrize("line,message", [
-    ("bearing_thickness_mm = -1", r"bearing_thickness_mm: got -1"),
-    ("measured_file = 3", r"measured_file: must be a file name"),
-    ("bearing_thickness_m = 3", r"did you mean 'bearing_thickness_mm'"),
-])
+@pytest.mark.parametrize(
+    "line,message",
+    [
+        ("bearing_thickness_mm = -1", r"bearing_thickness_mm: got -1"),
+        ("measured_file = 3", r"measured_file: must be a file name"),
+        ("bearing_thickness_m = 3", r"did you mean 'bearing_thickness_mm'"),
+    ],
+)
 def test_new_wave_generator_bad_input(line, message):
-    text = preset_text("seed-L80-elliptical-cam").replace(
-        "bearing_thickness_mm = 3.0", line)
+    text = preset_text("seed-L80-elliptical-cam").replace("bearing_thickness_mm = 3.0", line)
     with pytest.raises(InputError, match=message):
         loads_config(text)
 
 
 def test_cam_too_thick_is_an_error():
     text = preset_text("seed-L80-elliptical-cam").replace(
-        "bearing_thickness_mm = 3.0", "bearing_thickness_mm = 49.9")
+        "bearing_thickness_mm = 3.0", "bearing_thickness_mm = 49.9"
+    )
     with pytest.raises(InputError, match="leaves no cam|no elliptical cam"):
         design(loads_config(text))
 
 
 def test_section_curve_for_every_generator():
-    for name in ("seed-L80", "seed-L80-four-roller", "seed-L80-elliptical-cam",
-                 "seed-L80-two-disc", "seed-L80-measured"):
+    for name in (
+        "seed-L80",
+        "seed-L80-four-roller",
+        "seed-L80-elliptical-cam",
+        "seed-L80-two-disc",
+        "seed-L80-measured",
+    ):
         p = load_preset(name)
         c = section_curve(p, 0.5, position=p.cup.reference_position())
         lo, hi = c.radial_displacement_range()

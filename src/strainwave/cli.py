@@ -294,8 +294,11 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as exc:  # a bug of ours: one line, the traceback only on request
         if os.environ.get("STRAINWAVE_DEBUG"):
             raise
-        print(f"strainwave: internal error: {type(exc).__name__}: {exc} (please report it; "
-              "set STRAINWAVE_DEBUG=1 for the traceback)", file=sys.stderr)
+        print(
+            f"strainwave: internal error: {type(exc).__name__}: {exc} (please report it; "
+            "set STRAINWAVE_DEBUG=1 for the traceback)",
+            file=sys.stderr,
+        )
         return EXIT_FAIL
 
 

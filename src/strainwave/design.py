@@ -12,29 +12,30 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable
-from typing import Any
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from .analysis.backlash import (
     CircularSplineProfile,
+    CSProfile,
     backlash_curves,
     engaged_pairs,
     intervals_where,
 )
+from .analysis.conjugate_profile import ConjugateProfile, swept_flank
 from .conjugate.envelope import EnvelopeResult, solve_envelope
 from .conventions import FloatArray
 from .errors import DesignError
 from .fitting.involute_fit import FlankFit, fit_involute_flank
-from .geometry.involute import InvoluteFlank
-from .kinematics.coning import section_displacements
-from .kinematics.neutral_curve import ExactCurve, FirstOrderCurve, NeutralCurve
-from .analysis.conjugate_profile import ConjugateProfile, swept_flank
 from .geometry.dcta import DctaFlank
+from .geometry.involute import InvoluteFlank
 from .kinematics.cams import EllipticalCamCurve, TwoDiscShape
+from .kinematics.coning import section_displacements
 from .kinematics.measured import measured_shape, measured_w0
 from .kinematics.motion import tooth_to_cs, tooth_to_cs_pairwise, wg_angle
+from .kinematics.neutral_curve import ExactCurve, FirstOrderCurve, NeutralCurve
 from .kinematics.shapes import ShapeFunction, make_shape
 from .params import DesignParams, GearGeometry, Kinematics, WaveGeneratorShape
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
@@ -86,7 +87,7 @@ class SectionResult:
     w0: float
     envelope: dict[int, EnvelopeResult] = field(repr=False)
     fit: dict[int, FlankFit] = field(repr=False)
-    profile: CircularSplineProfile
+    profile: CSProfile
     space_width: float
     x2: float
     conjugate_interval: dict[int, tuple[float, float] | None]
@@ -109,7 +110,7 @@ class PlanarResult:
     """The planar comparison: one CS profile (that of ``reference_section``) everywhere."""
 
     reference_section: int
-    profile: CircularSplineProfile
+    profile: CSProfile
     space_width: float
     x2: float
 
@@ -175,8 +176,9 @@ def section_curve(
     shape: ShapeFunction
     if wg.shape is WaveGeneratorShape.ELLIPTICAL_CAM:
         delta = wg.bearing_thickness + (geom.rf1 - geom.neutral_radius)
-        return EllipticalCamCurve(geom.neutral_radius, w0, delta,
-                                  tolerances.exact_kinematics_samples)
+        return EllipticalCamCurve(
+            geom.neutral_radius, w0, delta, tolerances.exact_kinematics_samples
+        )
     if wg.shape is WaveGeneratorShape.TWO_DISC:
         shape = TwoDiscShape(w0, geom.neutral_radius, wg.wrap_angle)
     elif wg.shape is WaveGeneratorShape.MEASURED:
@@ -290,8 +292,11 @@ def _conjugate_section(
             gap_e = np.minimum(np.abs(extra - srt[pos - 1]), np.abs(extra - srt[pos]))
             extra = extra[(gap_e > 1e-6) & (extra > ra2) & (extra < rf2)]
             inside_env = np.zeros(extra.size, dtype=bool)
-            for a_, b_ in zip(np.concatenate([[srt[0]], srt[gaps + 1]]),
-                              np.concatenate([srt[gaps], [srt[-1]]]), strict=True):
+            for a_, b_ in zip(
+                np.concatenate([[srt[0]], srt[gaps + 1]]),
+                np.concatenate([srt[gaps], [srt[-1]]]),
+                strict=True,
+            ):
                 inside_env |= (extra > a_) & (extra < b_)
             extra = np.unique(extra[~inside_env])
             ex_eta, ex_ok = swept_flank(curve, full[side], geom.z1, geom.z2, extra, live)
@@ -308,7 +313,10 @@ def _conjugate_section(
         common,
         _pchip(nodes_r[1], nodes_e[1], common),
         _pchip(nodes_r[-1], nodes_e[-1], common),
-        ra2, rf2, geom.r2, geom.pressure_angle,
+        ra2,
+        rf2,
+        geom.r2,
+        geom.pressure_angle,
     )
     env = {side: _on_boundary(curve, full[side], env[side], prof, geom) for side in (1, -1)}
     for side in (1, -1):
@@ -326,8 +334,7 @@ def _conjugate_section(
             float(e.radius[band][np.argmin(np.abs(dev))]) if band.any() else math.nan,
         )
     e2 = geom.r2 * (prof.theta2(1) + prof.theta2(-1))
-    return {"env": env, "fit": fits, "e2": e2, "x2": geom.x2_from_space_width(e2),
-            "profile": prof}
+    return {"env": env, "fit": fits, "e2": e2, "x2": geom.x2_from_space_width(e2), "profile": prof}
 
 
 def _pchip(x: FloatArray, y: FloatArray, at: FloatArray) -> FloatArray:
@@ -482,7 +489,7 @@ def design(
     total_steps = 2 * n
 
     curves: list[NeutralCurve] = []
-    partial: list[dict] = []
+    partial: list[dict[str, Any]] = []
     for k, w0 in enumerate(w0s):
         if progress:
             progress(k, total_steps, f"section {k + 1}: envelope and fit")
@@ -509,6 +516,7 @@ def design(
                 fits[side] = fit_involute_flank(
                     e.radius, e.angle * side, geom.pressure_angle, geom.rb2, an.fit_method
                 )
+        data: dict[str, Any]
         if geom.is_involute:
             e2 = geom.r2 * (fits[1].theta2 + fits[-1].theta2)
             data = {"env": env, "fit": fits, "e2": e2, "x2": geom.x2_from_space_width(e2)}

@@ -596,6 +596,8 @@ class CupParams:
     coning_pivot : float, mm
         Distance from the diaphragm at which the straight generatrix has zero displacement
         (0: the diaphragm itself); ``w0 ∝ (l - pivot)``.
+    circular_spline_outer_radius : float or None, mm
+        Outer radius of the CS ring blank of the solids (None: CS root radius + 3 m).
     table_positions : tuple of float, mm
         Distances from the diaphragm of a user coning table.
     table_w0 : tuple of float, mm
@@ -610,6 +612,7 @@ class CupParams:
     table_positions: tuple[float, ...] = ()
     table_w0: tuple[float, ...] = ()
     coning_pivot: float = 0.0
+    circular_spline_outer_radius: float | None = None
 
     def __post_init__(self) -> None:
         k = "cup."
@@ -623,6 +626,15 @@ class CupParams:
                 f"be shorter than the cup length {self.cup_length} mm",
             )
         _check_range(k + "section_count", self.section_count, 2, 101, integer=True)
+        if self.circular_spline_outer_radius is not None:
+            _check_range(
+                k + "circular_spline_outer_radius_mm",
+                self.circular_spline_outer_radius,
+                0.0,
+                5000.0,
+                lo_open=True,
+                unit="mm",
+            )
         _check_range(
             k + "coning_pivot_mm",
             self.coning_pivot,

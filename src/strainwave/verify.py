@@ -197,10 +197,20 @@ def _case_paper() -> list[CaseResult]:
 def _case_dcta() -> list[CaseResult]:
     dev_env, dev_fs, n = dcta_reciprocity()
     return [
-        CaseResult("DCTA envelope vs swept boundary (20000 positions), dcta-100-102 section 3",
-                   dev_env * 1e3, 0.01, "um", f"{n} points"),
-        CaseResult("DCTA reciprocity: FS regenerated from the CS by the inverse motion",
-                   dev_fs * 1e3, 0.01, "um", f"{n} points on the active flank"),
+        CaseResult(
+            "DCTA envelope vs swept boundary (20000 positions), dcta-100-102 section 3",
+            dev_env * 1e3,
+            0.01,
+            "um",
+            f"{n} points",
+        ),
+        CaseResult(
+            "DCTA reciprocity: FS regenerated from the CS by the inverse motion",
+            dev_fs * 1e3,
+            0.01,
+            "um",
+            f"{n} points on the active flank",
+        ),
     ]
 
 
@@ -212,13 +222,20 @@ def _case_cams() -> list[CaseResult]:
     wmin, wmax = cam.radial_displacement_range()
     disc = TwoDiscShape(0.5, g.neutral_radius, math.radians(30))
     gam = np.array([disc.gamma])
-    jumps = max(abs(float(disc._disc(gam, k, disc._rc)[0] - disc._free(gam, k)[0]))  # noqa: SLF001
-                for k in range(3))
+    jumps = max(
+        abs(float(disc._disc(gam, k, disc._rc)[0] - disc._free(gam, k)[0]))  # noqa: SLF001
+        for k in range(3)
+    )
     return [
-        CaseResult("elliptical cam: neutral-line length vs 2 pi r_m (relative)",
-                   cam.length_excess, 1e-9, "1"),
-        CaseResult("elliptical cam: major-axis displacement vs w0 = 0.5 mm", (wmax - 0.5) * 1e3,
-                   1e-6, "um"),
+        CaseResult(
+            "elliptical cam: neutral-line length vs 2 pi r_m (relative)",
+            cam.length_excess,
+            1e-9,
+            "1",
+        ),
+        CaseResult(
+            "elliptical cam: major-axis displacement vs w0 = 0.5 mm", (wmax - 0.5) * 1e3, 1e-6, "um"
+        ),
         CaseResult("two-disc cam: jump of w, w', w'' at the wrap limit", jumps, 1e-9, "mm, rad"),
     ]
 
@@ -226,10 +243,18 @@ def _case_cams() -> list[CaseResult]:
 def _case_measured() -> list[CaseResult]:
     a = design(load_preset("seed-L80"))
     b = design(load_preset("seed-L80-measured"))
-    d = max(abs(math.degrees(x.theta2 - y.theta2)) for x, y in zip(a.sections, b.sections,
-                                                                     strict=True))
-    return [CaseResult("measured data (cos 2phi samples, 2 deg) vs cos 2phi: theta2", d, 1e-5,
-                       "deg", "cubic-spline interpolation error ~1e-7 mm")]
+    d = max(
+        abs(math.degrees(x.theta2 - y.theta2)) for x, y in zip(a.sections, b.sections, strict=True)
+    )
+    return [
+        CaseResult(
+            "measured data (cos 2phi samples, 2 deg) vs cos 2phi: theta2",
+            d,
+            1e-5,
+            "deg",
+            "cubic-spline interpolation error ~1e-7 mm",
+        )
+    ]
 
 
 CASES: dict[str, Callable[[], list[CaseResult]]] = {
@@ -251,8 +276,15 @@ def run_all() -> list[CaseResult]:
     return out
 
 
-def regenerate_flexspline(curve: NeutralCurve, profile: Any, g: GearGeometry, radii: FloatArray,
-                          phi: FloatArray, side: int = 1, cs_samples: int = 4000) -> FloatArray:
+def regenerate_flexspline(
+    curve: NeutralCurve,
+    profile: Any,
+    g: GearGeometry,
+    radii: FloatArray,
+    phi: FloatArray,
+    side: int = 1,
+    cs_samples: int = 4000,
+) -> FloatArray:
     """Inverse motion: the FS flank generated back from the CS flank.
 
     The CS flank points ``R (sin eta, cos eta)`` are mapped into the tooth frame S1 at every

@@ -18,16 +18,43 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any, Protocol
 
 import numpy as np
 
 from ..conventions import FloatArray
-from ..conjugate.envelope import Flank
 from ..geometry.involute import inv
 from ..kinematics.motion import tooth_to_cs, wg_angle
 from ..kinematics.neutral_curve import NeutralCurve
 
-__all__ = ["CircularSplineProfile", "backlash_curves", "intervals_where", "engaged_pairs"]
+__all__ = [
+    "CSProfile",
+    "CircularSplineProfile",
+    "backlash_curves",
+    "intervals_where",
+    "engaged_pairs",
+]
+
+
+class CSProfile(Protocol):
+    """What the analysis needs of a CS tooth space (involute or the conjugate itself)."""
+
+    tip_radius: float
+    root_radius: float
+    base_radius: float
+    pressure_angle: float
+
+    def half_angle(self, radius: FloatArray, side: int) -> FloatArray: ...
+
+    def normal_factor(self, radius: FloatArray, side: int) -> FloatArray: ...
+
+    def theta2(self, side: int) -> float: ...
+
+    @property
+    def theta2_right(self) -> float: ...
+
+    @property
+    def theta2_left(self) -> float: ...
 
 
 @dataclass(frozen=True)
@@ -59,11 +86,11 @@ class CircularSplineProfile:
 
 def backlash_curves(
     curve: NeutralCurve,
-    flank: Flank,
+    flank: Any,
     phi: FloatArray,
     z1: int,
     z2: int,
-    profiles: list[CircularSplineProfile],
+    profiles: list[CSProfile],
     samples: int,
 ) -> FloatArray:
     """Backlash j(phi) of one flank against several CS profiles.

@@ -23,8 +23,15 @@ from ..kinematics.neutral_curve import NeutralCurve
 __all__ = ["ConjugateProfile", "swept_flank"]
 
 
-def swept_flank(curve: NeutralCurve, flank: object, z1: int, z2: int, radii: FloatArray,
-                phi: FloatArray, flank_samples: int = 600) -> tuple[FloatArray, FloatArray]:
+def swept_flank(
+    curve: NeutralCurve,
+    flank: object,
+    z1: int,
+    z2: int,
+    radii: FloatArray,
+    phi: FloatArray,
+    flank_samples: int = 600,
+) -> tuple[FloatArray, FloatArray]:
     """Boundary of the region swept by one FS flank at ``radii`` (CS frame, space 0).
 
     Returns ``(eta, reached)``: the largest angle towards the flank side reached at each radius
@@ -58,8 +65,9 @@ def swept_flank(curve: NeutralCurve, flank: object, z1: int, z2: int, radii: Flo
     return eta, reached
 
 
-def _transform(curve: NeutralCurve, flank: object, z1: int, z2: int, phi: FloatArray,
-               flank_samples: int) -> tuple[FloatArray, FloatArray]:
+def _transform(
+    curve: NeutralCurve, flank: object, z1: int, z2: int, phi: FloatArray, flank_samples: int
+) -> tuple[FloatArray, FloatArray]:
     side = flank.side  # type: ignore[attr-defined]
     t = flank.samples(flank_samples)  # type: ignore[attr-defined]
     frame = curve.frame(phi)
@@ -74,8 +82,15 @@ def _transform(curve: NeutralCurve, flank: object, z1: int, z2: int, phi: FloatA
     return r, zeta
 
 
-def _zeta_rows(curve: NeutralCurve, flank: object, z1: int, z2: int, phi: FloatArray,
-               radii: FloatArray, flank_samples: int) -> FloatArray:
+def _zeta_rows(
+    curve: NeutralCurve,
+    flank: object,
+    z1: int,
+    z2: int,
+    phi: FloatArray,
+    radii: FloatArray,
+    flank_samples: int,
+) -> FloatArray:
     """(n_phi, n_radii) angle of the flank at each radius for each position (-inf: not reached)."""
     r, zeta = _transform(curve, flank, z1, z2, phi, flank_samples)
     z = np.full((phi.size, radii.size), -np.inf)
@@ -86,8 +101,15 @@ def _zeta_rows(curve: NeutralCurve, flank: object, z1: int, z2: int, phi: FloatA
     return z
 
 
-def _zeta_at(curve: NeutralCurve, flank: object, z1: int, z2: int, phi: FloatArray,
-             radii: FloatArray, flank_samples: int) -> FloatArray:
+def _zeta_at(
+    curve: NeutralCurve,
+    flank: object,
+    z1: int,
+    z2: int,
+    phi: FloatArray,
+    radii: FloatArray,
+    flank_samples: int,
+) -> FloatArray:
     """Angle of the flank at ``radii[i]`` for position ``phi[i]`` (pairwise; -inf: not reached)."""
     r, zeta = _transform(curve, flank, z1, z2, phi, flank_samples)
     out = np.full(phi.size, -np.inf)
@@ -114,8 +136,9 @@ class ConjugateProfile:
     base_radius: float = math.nan
 
     def _spline(self, side: int) -> PchipInterpolator:
-        return PchipInterpolator(self.radii, self.eta_right if side > 0 else self.eta_left,
-                                 extrapolate=True)
+        return PchipInterpolator(
+            self.radii, self.eta_right if side > 0 else self.eta_left, extrapolate=True
+        )
 
     def half_angle(self, radius: FloatArray, side: int) -> FloatArray:
         """eta(R) of the flank on ``side`` (rad)."""

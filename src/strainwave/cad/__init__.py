@@ -34,7 +34,8 @@ def _require() -> None:
     if missing:
         raise CadExtraMissingError(
             f"strainwave cad needs {', '.join(missing)}: install the extra with "
-            f"pip install \"strainwave[cad]\"")
+            f'pip install "strainwave[cad]"'
+        )
 
 
 _require()

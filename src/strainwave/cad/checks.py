@@ -25,10 +25,21 @@ from . import CadError, occ
 from .profiles import polar, ruled_profile_points, tooth_material_angles
 from .solids import Part
 
-__all__ = ["SolidCheck", "volume_estimate", "check_solid", "step_roundtrip", "freecad_volume",
-           "mesh_interference", "exact_interference", "SectionClearance", "section_clearance",
-           "core_backlash", "ruled_backlash_difference", "MESH_DEFLECTION",
-           "SCREEN_DEFLECTION"]
+__all__ = [
+    "SolidCheck",
+    "volume_estimate",
+    "check_solid",
+    "step_roundtrip",
+    "freecad_volume",
+    "mesh_interference",
+    "exact_interference",
+    "SectionClearance",
+    "section_clearance",
+    "core_backlash",
+    "ruled_backlash_difference",
+    "MESH_DEFLECTION",
+    "SCREEN_DEFLECTION",
+]
 
 #: Linear deflection of the interference meshes (mm).  Chords of a concave face can bulge
 #: into the gap by at most this much, which bounds a spurious overlap (see docs/cad.md).
@@ -59,8 +70,7 @@ class SolidCheck:
 
     @property
     def ok(self) -> bool:
-        return (self.valid and self.closed and self.solids == 1
-                and abs(self.relative_error) < 1e-3)
+        return self.valid and self.closed and self.solids == 1 and abs(self.relative_error) < 1e-3
 
 
 def volume_estimate(part: Part) -> float:
@@ -97,17 +107,27 @@ def _closed(shape) -> bool:
 def check_solid(part: Part) -> SolidCheck:
     """Validity, closedness, solid count and volume against :func:`volume_estimate`."""
     s = part.shape
-    return SolidCheck(part.name, occ.is_valid(s), _closed(s), occ.count(s, "solid"),
-                      occ.count(s, "face"), occ.volume(s), volume_estimate(part))
+    return SolidCheck(
+        part.name,
+        occ.is_valid(s),
+        _closed(s),
+        occ.count(s, "solid"),
+        occ.count(s, "face"),
+        occ.volume(s),
+        volume_estimate(part),
+    )
 
 
 def step_roundtrip(shape, path: pathlib.Path) -> dict[str, float]:
     """Re-import a written STEP file; volume and bounding-box differences to ``shape``."""
     back = occ.read_step(path)
     v0, v1 = occ.volume(shape), occ.volume(back)
-    return {"volume": v1, "volume_relative_error": v1 / v0 - 1.0,
-            "bbox_max_error": float(np.max(np.abs(occ.bbox(back) - occ.bbox(shape)))),
-            "solids": occ.count(back, "solid")}
+    return {
+        "volume": v1,
+        "volume_relative_error": v1 / v0 - 1.0,
+        "bbox_max_error": float(np.max(np.abs(occ.bbox(back) - occ.bbox(shape)))),
+        "solids": occ.count(back, "solid"),
+    }
 
 
 _FREECAD_SCRIPT = """
@@ -133,8 +153,9 @@ def freecad_volume(path: pathlib.Path, timeout: float = 300.0) -> dict:
         out = pathlib.Path(d) / "out.json"
         script.write_text(_FREECAD_SCRIPT)
         env = dict(os.environ, SW_STEP=str(path), SW_OUT=str(out), QT_QPA_PLATFORM="offscreen")
-        subprocess.run([exe, str(script)], env=env, capture_output=True, timeout=timeout,
-                       check=False)
+        subprocess.run(
+            [exe, str(script)], env=env, capture_output=True, timeout=timeout, check=False
+        )
         if not out.exists():
             raise CadError(f"FreeCAD could not read {path.name}")
         return json.loads(out.read_text())
@@ -147,8 +168,12 @@ def _manifold(shape, deflection: float, shift: np.ndarray):
     v, t = occ.mesh(shape, deflection)
     tm = trimesh.Trimesh(v - shift, t, process=True)
     tm.merge_vertices()
-    m = manifold3d.Manifold(manifold3d.Mesh64(np.ascontiguousarray(tm.vertices, dtype=np.float64),
-                                              np.ascontiguousarray(tm.faces, dtype=np.uint32)))
+    m = manifold3d.Manifold(
+        manifold3d.Mesh64(
+            np.ascontiguousarray(tm.vertices, dtype=np.float64),
+            np.ascontiguousarray(tm.faces, dtype=np.uint32),
+        )
+    )
     if m.status() != manifold3d.Error.NoError:
         raise CadError(f"mesh of the solid is not a closed manifold ({m.status()})")
     return m
@@ -163,8 +188,11 @@ def mesh_interference(a, b, deflection: float = MESH_DEFLECTION) -> dict[str, fl
     shift = 0.5 * (box[0] + box[1])  # centre the coordinates: float rounding ~ 1e-15 * size
     ma, mb = _manifold(a, deflection, shift), _manifold(b, deflection, shift)
     inter = ma ^ mb
-    return {"volume": float(inter.volume()), "volume_a": float(ma.volume()),
-            "volume_b": float(mb.volume())}
+    return {
+        "volume": float(inter.volume()),
+        "volume_a": float(ma.volume()),
+        "volume_b": float(mb.volume()),
+    }
 
 
 def exact_interference(a, b) -> float:
@@ -212,8 +240,9 @@ def _exact_distance(e1, e2) -> float:
     return float(d.Value())
 
 
-def section_clearance(result: DesignResult, fs, cs, section: int, teeth: Sequence[int],
-                      wg_angle_rad: float = 0.0) -> SectionClearance:
+def section_clearance(
+    result: DesignResult, fs, cs, section: int, teeth: Sequence[int], wg_angle_rad: float = 0.0
+) -> SectionClearance:
     """Slice the FS and CS solids in the plane of ``section`` (1-based) and measure, for each FS
     tooth in ``teeth`` and each flank side, the minimum distance to its CS space.
 
@@ -257,8 +286,9 @@ def section_clearance(result: DesignResult, fs, cs, section: int, teeth: Sequenc
     return SectionClearance(section, z, teeth, phis, out)
 
 
-def core_backlash(result: DesignResult, section: int, phi: np.ndarray, side: int,
-                  profile=None) -> np.ndarray:
+def core_backlash(
+    result: DesignResult, section: int, phi: np.ndarray, side: int, profile=None
+) -> np.ndarray:
     """The design engine's backlash (mm) of ``side`` in ``section`` at material angles ``phi``
     (rad, any values: wrapped into the half-wave), against the section's spatial profile or
     ``profile`` — the quantity of :mod:`strainwave.analysis.backlash`."""
@@ -267,12 +297,25 @@ def core_backlash(result: DesignResult, section: int, phi: np.ndarray, side: int
     ph = (np.asarray(phi, dtype=float) + half) % (2 * half) - half
     prof = profile if profile is not None else result.sections[section - 1].profile
     full = fs_flanks(geom, max(geom.rf1, geom.rb1 * (1 + 1e-12)))
-    return backlash_curves(result.curves[section - 1], full[side], ph, geom.z1, geom.z2,
-                           [prof], result.params.analysis.flank_samples)[0]
+    return backlash_curves(
+        result.curves[section - 1],
+        full[side],
+        ph,
+        geom.z1,
+        geom.z2,
+        [prof],
+        result.params.analysis.flank_samples,
+    )[0]
 
 
-def _profile_backlash(result: DesignResult, section: int, phi: np.ndarray, side: int,
-                      cs_flank: np.ndarray, samples: int = 4001) -> np.ndarray:
+def _profile_backlash(
+    result: DesignResult,
+    section: int,
+    phi: np.ndarray,
+    side: int,
+    cs_flank: np.ndarray,
+    samples: int = 4001,
+) -> np.ndarray:
     """The core's backlash definition (:mod:`strainwave.analysis.backlash`) for an arbitrary CS
     flank of space 0 given by points ``(n, 2)`` (tip -> root): ``j = r_b2 min (eta(R) -
     zeta_FS(R))`` with ``eta(R)`` interpolated in the flank's (radius, angle) rows, over the FS
@@ -297,8 +340,9 @@ def _profile_backlash(result: DesignResult, section: int, phi: np.ndarray, side:
     return geom.rb2 * vals
 
 
-def ruled_backlash_difference(result: DesignResult, section: int, phi: np.ndarray, side: int
-                              ) -> dict[str, np.ndarray]:
+def ruled_backlash_difference(
+    result: DesignResult, section: int, phi: np.ndarray, side: int
+) -> dict[str, np.ndarray]:
     """Backlash of the ruled (two-section) CS minus that of the N-section CS, from the section
     profiles only (pure numpy): the ruled section is the point-by-point linear interpolation of
     the section-1 and section-N flanks (:func:`profiles.ruled_profile_points`); both backlashes
@@ -308,11 +352,16 @@ def ruled_backlash_difference(result: DesignResult, section: int, phi: np.ndarra
     s = result.sections[section - 1]
     b = result.params.cup.face_width
     frac = (result.sections[0].axial_position - s.axial_position) / b
-    ruled = ruled_profile_points(result.sections[0].profile, result.sections[n - 1].profile,
-                                 frac, side)
+    ruled = ruled_profile_points(
+        result.sections[0].profile, result.sections[n - 1].profile, frac, side
+    )
     R = np.linspace(s.profile.tip_radius, s.profile.root_radius, ruled.shape[0])
     spatial = polar(R, side * s.profile.half_angle(R, side))
     j_r = _profile_backlash(result, section, phi, side, ruled)
     j_s = _profile_backlash(result, section, phi, side, spatial)
-    return {"ruled": j_r, "spatial": j_s, "difference": j_r - j_s,
-            "spatial_check": j_s - core_backlash(result, section, phi, side)}
+    return {
+        "ruled": j_r,
+        "spatial": j_s,
+        "difference": j_r - j_s,
+        "spatial_check": j_s - core_backlash(result, section, phi, side),
+    }

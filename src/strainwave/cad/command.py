@@ -37,16 +37,20 @@ __all__ = ["run_cad", "STL_TOLERANCE", "PART_COLOURS"]
 #: STL chordal deflection (mm): 5 um, far below a tooth's 0.5 mm module, 0.3 s per part.
 STL_TOLERANCE = 0.005
 #: Assembly colours (RGB 0..1) so a CAD user tells the parts apart.
-PART_COLOURS = {"circular_spline": (0.55, 0.57, 0.62), "flexspline": (0.85, 0.45, 0.10),
-                "wave_generator": (0.20, 0.45, 0.80)}
+PART_COLOURS = {
+    "circular_spline": (0.55, 0.57, 0.62),
+    "flexspline": (0.85, 0.45, 0.10),
+    "wave_generator": (0.20, 0.45, 0.80),
+}
 
 
 def _write_stl(part: Part, path: pathlib.Path) -> None:
     from build123d import Solid, export_stl
 
     with occ.quiet_stdout():
-        ok = export_stl(Solid(part.shape), str(path), tolerance=STL_TOLERANCE,
-                        angular_tolerance=0.2)
+        ok = export_stl(
+            Solid(part.shape), str(path), tolerance=STL_TOLERANCE, angular_tolerance=0.2
+        )
     if not ok:
         raise CadError(f"STL export failed for {path.name}")
 
@@ -54,8 +58,9 @@ def _write_stl(part: Part, path: pathlib.Path) -> None:
 def _write_assembly(parts: dict[str, Part], path: pathlib.Path) -> None:
     from build123d import Color, Compound, Solid, export_step
 
-    children = [Solid(p.shape, label=name, color=Color(*PART_COLOURS[name]))
-                for name, p in parts.items()]
+    children = [
+        Solid(p.shape, label=name, color=Color(*PART_COLOURS[name])) for name, p in parts.items()
+    ]
     asm = Compound(children=children, label="strainwave_assembly")
     with occ.quiet_stdout():
         ok = export_step(asm, str(path))
@@ -63,10 +68,17 @@ def _write_assembly(parts: dict[str, Part], path: pathlib.Path) -> None:
         raise CadError(f"STEP export failed for {path.name}")
 
 
-def run_cad(params: DesignParams, result: DesignResult, out_dir: pathlib.Path, *,
-            teeth: int | None = None, wg_angle_deg: float = 0.0,
-            progress: Callable[[int, int, str], None] | None = None,
-            outer_radius: float | None = None, stl: bool = True) -> list[pathlib.Path]:
+def run_cad(
+    params: DesignParams,
+    result: DesignResult,
+    out_dir: pathlib.Path,
+    *,
+    teeth: int | None = None,
+    wg_angle_deg: float = 0.0,
+    progress: Callable[[int, int, str], None] | None = None,
+    outer_radius: float | None = None,
+    stl: bool = True,
+) -> list[pathlib.Path]:
     """Build, check and write the solids of ``result`` into ``out_dir``.
 
     Parameters
@@ -96,9 +108,13 @@ def run_cad(params: DesignParams, result: DesignResult, out_dir: pathlib.Path, *
     phi_h = math.radians(wg_angle_deg)
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    steps = [("circular_spline", "spatial CS"), ("circular_spline_ruled", "ruled CS"),
-             ("circular_spline_planar", "planar CS"), ("flexspline", "deformed FS"),
-             ("wave_generator", "wave generator")]
+    steps = [
+        ("circular_spline", "spatial CS"),
+        ("circular_spline_ruled", "ruled CS"),
+        ("circular_spline_planar", "planar CS"),
+        ("flexspline", "deformed FS"),
+        ("wave_generator", "wave generator"),
+    ]
     total = len(steps) * (3 if stl else 2) + 2
     done = 0
 
@@ -114,17 +130,25 @@ def run_cad(params: DesignParams, result: DesignResult, out_dir: pathlib.Path, *
     written: list[pathlib.Path] = []
     try:
         parts: dict[str, Part] = {}
-        report: dict = {"design": params.name, "wg_angle_deg": wg_angle_deg, "teeth": teeth,
-                        "parts": {}}
+        report: dict = {
+            "design": params.name,
+            "wg_angle_deg": wg_angle_deg,
+            "teeth": teeth,
+            "parts": {},
+        }
         for name, label in steps:
             if progress:
                 progress(done, total, f"building {label}")
             try:
                 if name.startswith("circular_spline"):
-                    model = {"circular_spline": "spatial", "circular_spline_ruled": "ruled",
-                             "circular_spline_planar": "planar"}[name]
-                    part = build_circular_spline(result, model, teeth=teeth, wg_angle=phi_h,
-                                                 outer_radius=outer_radius)
+                    model = {
+                        "circular_spline": "spatial",
+                        "circular_spline_ruled": "ruled",
+                        "circular_spline_planar": "planar",
+                    }[name]
+                    part = build_circular_spline(
+                        result, model, teeth=teeth, wg_angle=phi_h, outer_radius=outer_radius
+                    )
                 elif name == "flexspline":
                     part = build_flexspline(result, wg_angle=phi_h, teeth=teeth)
                 else:
@@ -139,11 +163,17 @@ def run_cad(params: DesignParams, result: DesignResult, out_dir: pathlib.Path, *
                 raise CadError(
                     f"{label} failed its check: valid={chk.valid} closed={chk.closed} "
                     f"solids={chk.solids} volume={chk.volume:.4f} mm^3 vs estimate "
-                    f"{chk.estimate:.4f} mm^3 ({chk.relative_error:+.2e})")
-            report["parts"][name] = {"volume_mm3": chk.volume, "estimate_mm3": chk.estimate,
-                                     "relative_error": chk.relative_error, "faces": chk.faces,
-                                     "valid": chk.valid, "closed": chk.closed,
-                                     "bbox_mm": occ.bbox(part.shape).tolist()}
+                    f"{chk.estimate:.4f} mm^3 ({chk.relative_error:+.2e})"
+                )
+            report["parts"][name] = {
+                "volume_mm3": chk.volume,
+                "estimate_mm3": chk.estimate,
+                "relative_error": chk.relative_error,
+                "faces": chk.faces,
+                "valid": chk.valid,
+                "closed": chk.closed,
+                "bbox_mm": occ.bbox(part.shape).tolist(),
+            }
             parts[name] = part
             occ.write_step(part.shape, tmp / f"{name}.step")
             written.append(out_dir / f"{name}.step")
@@ -152,9 +182,14 @@ def run_cad(params: DesignParams, result: DesignResult, out_dir: pathlib.Path, *
                 _write_stl(part, tmp / f"{name}.stl")
                 written.append(out_dir / f"{name}.stl")
                 tick(f"wrote {name}.stl")
-        _write_assembly({"circular_spline": parts["circular_spline"],
-                         "flexspline": parts["flexspline"],
-                         "wave_generator": parts["wave_generator"]}, tmp / "assembly.step")
+        _write_assembly(
+            {
+                "circular_spline": parts["circular_spline"],
+                "flexspline": parts["flexspline"],
+                "wave_generator": parts["wave_generator"],
+            },
+            tmp / "assembly.step",
+        )
         written.append(out_dir / "assembly.step")
         tick("wrote assembly.step")
         (tmp / "cad_checks.json").write_text(json.dumps(report, indent=2), encoding="utf-8")

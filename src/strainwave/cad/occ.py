@@ -49,10 +49,28 @@ from OCP.TopoDS import TopoDS, TopoDS_Compound, TopoDS_Shape, TopoDS_Wire
 from . import CadError
 from .profiles import EdgeSpec
 
-__all__ = ["VOLUME_TOLERANCE", "edge", "wire", "loft_shell", "planar_face", "sew_solid",
-           "volume", "bbox", "is_valid", "count", "solids", "rotate_z", "write_step",
-           "read_step", "mesh", "common", "section_edges", "compound", "quiet_stdout",
-           "atomic_path"]
+__all__ = [
+    "VOLUME_TOLERANCE",
+    "edge",
+    "wire",
+    "loft_shell",
+    "planar_face",
+    "sew_solid",
+    "volume",
+    "bbox",
+    "is_valid",
+    "count",
+    "solids",
+    "rotate_z",
+    "write_step",
+    "read_step",
+    "mesh",
+    "common",
+    "section_edges",
+    "compound",
+    "quiet_stdout",
+    "atomic_path",
+]
 
 #: Relative error bound passed to the adaptive volume integration.  The default (non-adaptive)
 #: integration was 33 % off on many-knot lofts (CAD-NOTES); 1e-6 keeps the integration error
@@ -277,8 +295,9 @@ def read_step(path: pathlib.Path) -> TopoDS_Shape:
     return r.OneShape()
 
 
-def mesh(shape: TopoDS_Shape, deflection: float, angular: float = 0.2
-         ) -> tuple[np.ndarray, np.ndarray]:
+def mesh(
+    shape: TopoDS_Shape, deflection: float, angular: float = 0.2
+) -> tuple[np.ndarray, np.ndarray]:
     """Triangulate: vertices ``(n, 3)`` mm and triangles ``(m, 3)`` int, outward oriented."""
     BRepMesh_IncrementalMesh(shape, deflection, False, angular, True)
     from OCP.BRep import BRep_Tool
@@ -335,4 +354,3 @@ def section_edges(shape: TopoDS_Shape, z: float) -> list[TopoDS_Shape]:
         out.append(TopoDS.Edge(exp.Current()))
         exp.Next()
     return out
-

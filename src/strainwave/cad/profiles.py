@@ -27,9 +27,20 @@ from ..kinematics.motion import tooth_to_cs
 from ..kinematics.neutral_curve import NeutralCurve
 from ..params import GearGeometry
 
-__all__ = ["EdgeSpec", "SamplingParams", "polar", "tooth_material_angles", "cs_loop",
-           "cs_outer_loop", "fs_loop", "bore_loop", "loop_points", "loop_area",
-           "ruled_profile_points", "nearest_teeth"]
+__all__ = [
+    "EdgeSpec",
+    "SamplingParams",
+    "polar",
+    "tooth_material_angles",
+    "cs_loop",
+    "cs_outer_loop",
+    "fs_loop",
+    "bore_loop",
+    "loop_points",
+    "loop_area",
+    "ruled_profile_points",
+    "nearest_teeth",
+]
 
 
 @dataclass(frozen=True)
@@ -96,9 +107,13 @@ def _flank_radii(profile: CircularSplineProfile, n: int) -> FloatArray:
     return np.linspace(profile.tip_radius, profile.root_radius, n)
 
 
-def cs_loop(profile: CircularSplineProfile, z2: int, spaces: Sequence[int] | None = None,
-            outer_radius: float | None = None,
-            sampling: SamplingParams = DEFAULT_SAMPLING) -> list[EdgeSpec]:
+def cs_loop(
+    profile: CircularSplineProfile,
+    z2: int,
+    spaces: Sequence[int] | None = None,
+    outer_radius: float | None = None,
+    sampling: SamplingParams = DEFAULT_SAMPLING,
+) -> list[EdgeSpec]:
     """The CS tooth-ring loop of one section.
 
     Per space j (axis at ``a_j = 2 pi j / z2``): left flank tip -> root, root arc, right flank
@@ -117,15 +132,22 @@ def cs_loop(profile: CircularSplineProfile, z2: int, spaces: Sequence[int] | Non
     edges: list[EdgeSpec] = []
     if not full:
         a0 = idx[0] * pitch - pitch / 2
-        edges.append(EdgeSpec("arc", polar(ra, [a0, (a0 + idx[0] * pitch - eta_l[0]) / 2,
-                                                idx[0] * pitch - eta_l[0]])))
+        edges.append(
+            EdgeSpec(
+                "arc",
+                polar(ra, [a0, (a0 + idx[0] * pitch - eta_l[0]) / 2, idx[0] * pitch - eta_l[0]]),
+            )
+        )
     for n, j in enumerate(idx):
         a = j * pitch
         left = polar(R, a - eta_l)
         right = polar(R[::-1], a + eta_r[::-1])
         edges.append(EdgeSpec("spline", left))
-        edges.append(EdgeSpec("arc", polar(rf, [a - eta_l[-1], a + (eta_r[-1] - eta_l[-1]) / 2,
-                                                a + eta_r[-1]])))
+        edges.append(
+            EdgeSpec(
+                "arc", polar(rf, [a - eta_l[-1], a + (eta_r[-1] - eta_l[-1]) / 2, a + eta_r[-1]])
+            )
+        )
         edges.append(EdgeSpec("spline", right))
         t0 = a + eta_r[0]
         if full or n < len(idx) - 1:
@@ -146,8 +168,10 @@ def cs_loop(profile: CircularSplineProfile, z2: int, spaces: Sequence[int] | Non
 
 def cs_outer_loop(outer_radius: float) -> list[EdgeSpec]:
     """The blank's outer circle as two arcs (mm)."""
-    return [EdgeSpec("arc", polar(outer_radius, [0.0, math.pi / 2, math.pi])),
-            EdgeSpec("arc", polar(outer_radius, [math.pi, 1.5 * math.pi, 2 * math.pi]))]
+    return [
+        EdgeSpec("arc", polar(outer_radius, [0.0, math.pi / 2, math.pi])),
+        EdgeSpec("arc", polar(outer_radius, [math.pi, 1.5 * math.pi, 2 * math.pi])),
+    ]
 
 
 def _wg_to_cs(points: FloatArray, phi_h: float) -> FloatArray:
@@ -163,9 +187,13 @@ def _offset_curve(curve: NeutralCurve, phi: FloatArray, offset: float, phi_h: fl
     return _wg_to_cs(pts, phi_h)
 
 
-def fs_loop(geom: GearGeometry, curve: NeutralCurve, phi_h: float,
-            teeth: Sequence[int] | None = None,
-            sampling: SamplingParams = DEFAULT_SAMPLING) -> list[EdgeSpec]:
+def fs_loop(
+    geom: GearGeometry,
+    curve: NeutralCurve,
+    phi_h: float,
+    teeth: Sequence[int] | None = None,
+    sampling: SamplingParams = DEFAULT_SAMPLING,
+) -> list[EdgeSpec]:
     """The deformed FS tooth-ring loop of one section (CS frame, WG at ``phi_h`` rad).
 
     Per tooth: left flank root -> tip, tip arc (radius ra1 about the FS centre of the tooth
@@ -183,13 +211,13 @@ def fs_loop(geom: GearGeometry, curve: NeutralCurve, phi_h: float,
     frame = curve.frame(phis)
     fr_type = type(frame)
     phi_arr = np.full(len(idx), phi_h)
-    left_s1 = fl[-1].points(t)          # root -> tip
-    right_s1 = fl[1].points(t[::-1])    # tip -> root
+    left_s1 = fl[-1].points(t)  # root -> tip
+    right_s1 = fl[1].points(t[::-1])  # tip -> root
     tip_s1 = np.array([left_s1[-1], [0.0, geom.ra1 - geom.neutral_radius], right_s1[0]])
     left = tooth_to_cs(frame, phi_arr, left_s1)
     right = tooth_to_cs(frame, phi_arr, right_s1)
     tip = tooth_to_cs(frame, phi_arr, tip_s1)
-    a_root = float(fl[1].polar(fl[1].t_min)[1])   # foot angle from the tooth axis
+    a_root = float(fl[1].polar(fl[1].t_min)[1])  # foot angle from the tooth axis
     h_root = geom.rf1 - geom.neutral_radius
     pitch = 2 * math.pi / geom.z1
     s = np.linspace(0.0, 1.0, sampling.root_points)
@@ -214,8 +242,7 @@ def fs_loop(geom: GearGeometry, curve: NeutralCurve, phi_h: float,
                 start_next = left[0, 0]
             else:
                 start_next = left[nxt, 0]
-            edges.append(root(right[n, -1], start_next, phis[n] + a_root,
-                              phis[n] + pitch - a_root))
+            edges.append(root(right[n, -1], start_next, phis[n] + a_root, phis[n] + pitch - a_root))
         else:
             f1 = phis[n] + pitch / 2
             p1 = _offset_curve(curve, [f1], h_root, phi_h)[0]
@@ -228,21 +255,27 @@ def fs_loop(geom: GearGeometry, curve: NeutralCurve, phi_h: float,
         bot0 = _offset_curve(curve, [f0], -h_root, phi_h)[0]
         edges.append(EdgeSpec("line", np.array([top1, bot1])))
         nb = max(5, int(sampling.bore_points * (f1 - f0) / (2 * math.pi)) | 1)
-        edges.append(EdgeSpec("spline", _offset_curve(curve, np.linspace(f1, f0, nb),
-                                                      -h_root, phi_h)))
+        edges.append(
+            EdgeSpec("spline", _offset_curve(curve, np.linspace(f1, f0, nb), -h_root, phi_h))
+        )
         edges.append(EdgeSpec("line", np.array([bot0, top0])))
     del fr_type
     return edges
 
 
-def bore_loop(geom: GearGeometry, curve: NeutralCurve, phi_h: float,
-              sampling: SamplingParams = DEFAULT_SAMPLING) -> list[EdgeSpec]:
+def bore_loop(
+    geom: GearGeometry,
+    curve: NeutralCurve,
+    phi_h: float,
+    sampling: SamplingParams = DEFAULT_SAMPLING,
+) -> list[EdgeSpec]:
     """The FS bore (inner rim wall) of one section: the deformed neutral curve offset inward by
     ``rf1 - r_m``, so the neutral curve is the middle of the rim (a closed periodic B-spline)."""
     n = sampling.bore_points
     phi = np.linspace(0.0, 2 * math.pi, n, endpoint=False)
-    return [EdgeSpec("periodic", _offset_curve(curve, phi, -(geom.rf1 - geom.neutral_radius),
-                                               phi_h))]
+    return [
+        EdgeSpec("periodic", _offset_curve(curve, phi, -(geom.rf1 - geom.neutral_radius), phi_h))
+    ]
 
 
 #: Longest chord (mm) of the polygons used for the independent area estimate: the area deficit
@@ -268,11 +301,13 @@ def _sample_edge(e: EdgeSpec, per_edge: int) -> FloatArray:
         return centre + polar(r, a)
     if e.kind == "periodic":
         from scipy.interpolate import CubicSpline
+
         pts = np.vstack([p, p[:1]])
         u = np.linspace(0.0, 1.0, len(pts))
         cs = CubicSpline(u, pts, bc_type="periodic")
         return cs(np.linspace(0.0, 1.0, per_edge))
     from scipy.interpolate import CubicSpline
+
     u = np.linspace(0.0, 1.0, len(p))
     return CubicSpline(u, p, bc_type="not-a-knot")(np.linspace(0.0, 1.0, per_edge))
 
@@ -280,18 +315,24 @@ def _sample_edge(e: EdgeSpec, per_edge: int) -> FloatArray:
 def _circle(p: FloatArray) -> tuple[FloatArray, float]:
     (x1, y1), (x2, y2), (x3, y3) = p
     d = 2 * (x1 * (y2 - y3) + x2 * (y3 - y1) + x3 * (y1 - y2))
-    ux = ((x1 ** 2 + y1 ** 2) * (y2 - y3) + (x2 ** 2 + y2 ** 2) * (y3 - y1)
-          + (x3 ** 2 + y3 ** 2) * (y1 - y2)) / d
-    uy = ((x1 ** 2 + y1 ** 2) * (x3 - x2) + (x2 ** 2 + y2 ** 2) * (x1 - x3)
-          + (x3 ** 2 + y3 ** 2) * (x2 - x1)) / d
+    ux = (
+        (x1**2 + y1**2) * (y2 - y3) + (x2**2 + y2**2) * (y3 - y1) + (x3**2 + y3**2) * (y1 - y2)
+    ) / d
+    uy = (
+        (x1**2 + y1**2) * (x3 - x2) + (x2**2 + y2**2) * (x1 - x3) + (x3**2 + y3**2) * (x2 - x1)
+    ) / d
     c = np.array([ux, uy])
     return c, float(np.hypot(*(p[0] - c)))
 
 
 def loop_points(edges: Sequence[EdgeSpec], per_edge: int = 64) -> FloatArray:
     """Dense polygon ``(n, 2)`` of a loop (each edge sampled independently of OCC)."""
-    return np.vstack([_sample_edge(e, per_edge)[:-1] if e.kind != "periodic"
-                      else _sample_edge(e, per_edge) for e in edges])
+    return np.vstack(
+        [
+            _sample_edge(e, per_edge)[:-1] if e.kind != "periodic" else _sample_edge(e, per_edge)
+            for e in edges
+        ]
+    )
 
 
 def loop_area(edges: Sequence[EdgeSpec], per_edge: int = 64) -> float:
@@ -301,8 +342,13 @@ def loop_area(edges: Sequence[EdgeSpec], per_edge: int = 64) -> float:
     return float(abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))) / 2)
 
 
-def ruled_profile_points(first: CircularSplineProfile, last: CircularSplineProfile,
-                         fraction: float, side: int, n: int = 401) -> FloatArray:
+def ruled_profile_points(
+    first: CircularSplineProfile,
+    last: CircularSplineProfile,
+    fraction: float,
+    side: int,
+    n: int = 401,
+) -> FloatArray:
     """The ruled CS flank of space 0 at ``fraction`` of the way from the first to the last
     section (0 = section 1, 1 = section N): the linear interpolation of the points of equal
     parameter (equal share of the tip -> root span) of the two end-section flanks, ``(n, 2)``.

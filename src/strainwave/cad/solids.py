@@ -32,8 +32,16 @@ from .profiles import (
     nearest_teeth,
 )
 
-__all__ = ["CircularSplineModel", "Part", "default_outer_radius", "build_circular_spline",
-           "build_flexspline", "build_wave_generator", "meshing_teeth", "Progress"]
+__all__ = [
+    "CircularSplineModel",
+    "Part",
+    "default_outer_radius",
+    "build_circular_spline",
+    "build_flexspline",
+    "build_wave_generator",
+    "meshing_teeth",
+    "Progress",
+]
 
 Progress = Callable[[int, int, str], None]
 
@@ -45,8 +53,8 @@ class CircularSplineModel(StrEnum):
     """Which CS tooth surface to build."""
 
     SPATIAL = "spatial"  # the fitted profiles of all N sections, smooth loft
-    RULED = "ruled"      # the section-1 and section-N profiles joined by straight lines
-    PLANAR = "planar"    # the planar reference profile along the whole face width
+    RULED = "ruled"  # the section-1 and section-N profiles joined by straight lines
+    PLANAR = "planar"  # the planar reference profile along the whole face width
 
 
 @dataclass
@@ -92,9 +100,14 @@ def meshing_teeth(result: DesignResult, count: int, phi_h: float, z: int) -> lis
     return nearest_teeth(count, phi_h, z)
 
 
-def _faces_from_loops(loops: Sequence[list[EdgeSpec]], zs: Sequence[float], ruled: bool,
-                      inner: Sequence[list[EdgeSpec]] | None, inner_ruled: bool,
-                      inner_is_hole_of: str) -> object:
+def _faces_from_loops(
+    loops: Sequence[list[EdgeSpec]],
+    zs: Sequence[float],
+    ruled: bool,
+    inner: Sequence[list[EdgeSpec]] | None,
+    inner_ruled: bool,
+    inner_is_hole_of: str,
+) -> object:
     """Loft ``loops`` (and the optional second loop family), add caps, sew."""
     wires = [occ.wire(lp, z) for lp, z in zip(loops, zs, strict=True)]
     shapes = [occ.loft_shell(wires, ruled)]
@@ -104,9 +117,9 @@ def _faces_from_loops(loops: Sequence[list[EdgeSpec]], zs: Sequence[float], rule
             iw = [iw[0], iw[-1]]
         shapes.append(occ.loft_shell(iw, inner_ruled))
         for k in (0, -1):
-            if inner_is_hole_of == "inner":   # CS: outer circle is the outer wire
+            if inner_is_hole_of == "inner":  # CS: outer circle is the outer wire
                 shapes.append(occ.planar_face(iw[k], wires[k]))
-            else:                              # FS: tooth ring outside, bore is the hole
+            else:  # FS: tooth ring outside, bore is the hole
                 shapes.append(occ.planar_face(wires[k], iw[k]))
     else:
         for k in (0, -1):
@@ -114,22 +127,31 @@ def _faces_from_loops(loops: Sequence[list[EdgeSpec]], zs: Sequence[float], rule
     return occ.sew_solid(shapes)
 
 
-def _cs_profiles(result: DesignResult, model: CircularSplineModel
-                 ) -> tuple[list[CircularSplineProfile], list[float], bool]:
+def _cs_profiles(
+    result: DesignResult, model: CircularSplineModel
+) -> tuple[list[CircularSplineProfile], list[float], bool]:
     secs = result.sections[::-1]  # increasing z: section N first
     if model is CircularSplineModel.SPATIAL:
         return [s.profile for s in secs], [s.axial_position for s in secs], False
     if model is CircularSplineModel.RULED:
-        return ([secs[0].profile, secs[-1].profile],
-                [secs[0].axial_position, secs[-1].axial_position], True)
+        return (
+            [secs[0].profile, secs[-1].profile],
+            [secs[0].axial_position, secs[-1].axial_position],
+            True,
+        )
     p = result.planar.profile
     return [p, p], [secs[0].axial_position, secs[-1].axial_position], True
 
 
-def build_circular_spline(result: DesignResult, model: CircularSplineModel | str = "spatial",
-                          *, teeth: int | None = None, outer_radius: float | None = None,
-                          wg_angle: float = 0.0, sampling: SamplingParams = DEFAULT_SAMPLING
-                          ) -> Part:
+def build_circular_spline(
+    result: DesignResult,
+    model: CircularSplineModel | str = "spatial",
+    *,
+    teeth: int | None = None,
+    outer_radius: float | None = None,
+    wg_angle: float = 0.0,
+    sampling: SamplingParams = DEFAULT_SAMPLING,
+) -> Part:
     """The circular spline solid.
 
     Parameters
@@ -152,18 +174,27 @@ def build_circular_spline(result: DesignResult, model: CircularSplineModel | str
     if spaces is None:
         outer = [cs_outer_loop(ro) for _ in zs]
         shape = _faces_from_loops(loops, zs, ruled, outer, True, "inner")
-        areas = np.array([math.pi * ro ** 2 - loop_area(lp) for lp in loops])
+        areas = np.array([math.pi * ro**2 - loop_area(lp) for lp in loops])
     else:
         shape = _faces_from_loops(loops, zs, ruled, None, True, "")
         areas = np.array([loop_area(lp) for lp in loops])
     mid = None
     if ruled:
         # the ruled section at mid-face is the mean of the end loops (point by point)
-        mid_loops = [EdgeSpec(a.kind, 0.5 * (a.points + b.points))
-                     for a, b in zip(loops[0], loops[-1], strict=True)]
-        mid = (math.pi * ro ** 2 - loop_area(mid_loops)) if spaces is None else loop_area(mid_loops)
-    return Part(f"circular_spline_{model.value}", shape, np.asarray(zs), areas, ruled, mid,
-                {"outer_radius": ro, "spaces": spaces})
+        mid_loops = [
+            EdgeSpec(a.kind, 0.5 * (a.points + b.points))
+            for a, b in zip(loops[0], loops[-1], strict=True)
+        ]
+        mid = (math.pi * ro**2 - loop_area(mid_loops)) if spaces is None else loop_area(mid_loops)
+    return Part(
+        f"circular_spline_{model.value}",
+        shape,
+        np.asarray(zs),
+        areas,
+        ruled,
+        mid,
+        {"outer_radius": ro, "spaces": spaces},
+    )
 
 
 def _section_curves(result: DesignResult) -> tuple[list[NeutralCurve], list[float]]:
@@ -171,9 +202,14 @@ def _section_curves(result: DesignResult) -> tuple[list[NeutralCurve], list[floa
     return ([result.curves[k] for k in idx], [result.sections[k].axial_position for k in idx])
 
 
-def build_flexspline(result: DesignResult, *, wg_angle: float = 0.0, teeth: int | None = None,
-                     extra_rotation: float = 0.0, sampling: SamplingParams = DEFAULT_SAMPLING
-                     ) -> Part:
+def build_flexspline(
+    result: DesignResult,
+    *,
+    wg_angle: float = 0.0,
+    teeth: int | None = None,
+    extra_rotation: float = 0.0,
+    sampling: SamplingParams = DEFAULT_SAMPLING,
+) -> Part:
     """The deformed flexspline tooth ring at WG angle ``wg_angle`` (rad).
 
     Every tooth is placed in every section by the kinematics of its section's neutral curve
@@ -193,19 +229,26 @@ def build_flexspline(result: DesignResult, *, wg_angle: float = 0.0, teeth: int 
     if tooth_idx is None:
         bores = [bore_loop(geom, c, wg_angle, sampling) for c in curves]
         shape = _faces_from_loops(loops, zs, False, bores, False, "outer")
-        areas = np.array([loop_area(lp) - loop_area(b) for lp, b in zip(loops, bores,
-                                                                          strict=True)])
+        areas = np.array([loop_area(lp) - loop_area(b) for lp, b in zip(loops, bores, strict=True)])
     else:
         shape = _faces_from_loops(loops, zs, False, None, False, "")
         areas = np.array([loop_area(lp) for lp in loops])
     if extra_rotation:
         shape = occ.rotate_z(shape, extra_rotation)
-    return Part("flexspline", shape, np.asarray(zs), areas, False, None,
-                {"teeth": tooth_idx, "wg_angle": wg_angle, "extra_rotation": extra_rotation})
+    return Part(
+        "flexspline",
+        shape,
+        np.asarray(zs),
+        areas,
+        False,
+        None,
+        {"teeth": tooth_idx, "wg_angle": wg_angle, "extra_rotation": extra_rotation},
+    )
 
 
-def build_wave_generator(result: DesignResult, *, wg_angle: float = 0.0,
-                         sampling: SamplingParams = DEFAULT_SAMPLING) -> Part:
+def build_wave_generator(
+    result: DesignResult, *, wg_angle: float = 0.0, sampling: SamplingParams = DEFAULT_SAMPLING
+) -> Part:
     """The wave generator as a cam whose surface is the deformed FS bore in every section
     (the bearing between cam and FS is not modelled; the shape follows the configured
     ``wave_generator.shape`` through the neutral curves, so a four-roller generator appears as
@@ -215,5 +258,4 @@ def build_wave_generator(result: DesignResult, *, wg_angle: float = 0.0,
     loops = [bore_loop(geom, c, wg_angle, sampling) for c in curves]
     shape = _faces_from_loops(loops, zs, False, None, False, "")
     areas = np.array([loop_area(lp) for lp in loops])
-    return Part("wave_generator", shape, np.asarray(zs), areas, False, None,
-                {"wg_angle": wg_angle})
+    return Part("wave_generator", shape, np.asarray(zs), areas, False, None, {"wg_angle": wg_angle})

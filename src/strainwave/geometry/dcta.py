@@ -222,8 +222,9 @@ class DctaFlank:
                 f"got {radius:.4f} mm; the DCTA flank spans [{r0:.4f}, {r1:.4f}] mm",
             )
         return float(
-            brentq(lambda x: float(self.polar(np.array(x))[0]) - radius, 0.0, self.length,
-                   xtol=1e-14)
+            brentq(
+                lambda x: float(self.polar(np.array(x))[0]) - radius, 0.0, self.length, xtol=1e-14
+            )
         )
 
     def restricted(self, r_lo: float, r_hi: float | None = None) -> DctaFlank:

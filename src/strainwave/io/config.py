@@ -96,6 +96,7 @@ _CUP: dict[str, tuple[str, Conv]] = {
     "coning": ("coning", _same),
     "coning_table": ("coning_table", _same),
     "coning_pivot_mm": ("coning_pivot", _same),
+    "circular_spline_outer_radius_mm": ("circular_spline_outer_radius", _same),
 }
 _AN: dict[str, tuple[str, Conv]] = {
     "kinematics": ("kinematics", _same),
@@ -120,8 +121,9 @@ def _section(
 ) -> dict[str, Any]:
     raw = data.get(name, {})
     if not isinstance(raw, dict):
-        raise InputError(prefix + name, f"must be a table ([{prefix}{name}]), got "
-                         f"{type(raw).__name__}")
+        raise InputError(
+            prefix + name, f"must be a table ([{prefix}{name}]), got {type(raw).__name__}"
+        )
     out: dict[str, Any] = {}
     for key, value in raw.items():
         if key not in spec:
@@ -160,8 +162,7 @@ def params_from_dict(data: dict[str, Any], base_dir: Path | None = None) -> Desi
         wg["table_angles"] = tuple(_deg(a) for a in ang)
         wg["table_values"] = val
     if "dcta" in gear:
-        gear["dcta"] = DctaParams(**_section({"dcta": gear["dcta"]}, "dcta", _DCTA,
-                                             prefix="gear."))
+        gear["dcta"] = DctaParams(**_section({"dcta": gear["dcta"]}, "dcta", _DCTA, prefix="gear."))
     if "measured_file" in wg:
         f = wg.pop("measured_file")
         if not isinstance(f, str):
@@ -197,9 +198,7 @@ def _check_fields(cls: type, values: dict[str, Any]) -> None:
             raise InputError(k, "internal: no such parameter")
 
 
-def loads_config(
-    text: str, source: str = "<string>", base_dir: Path | None = None
-) -> DesignParams:
+def loads_config(text: str, source: str = "<string>", base_dir: Path | None = None) -> DesignParams:
     """Parse and validate TOML text (``base_dir`` resolves relative file names)."""
     try:
         data = tomllib.loads(text)
@@ -235,8 +234,10 @@ def read_measured_csv(path: Path) -> dict[str, Any]:
     angles = sorted(table[positions[0]])
     for p in positions:
         if sorted(table[p]) != angles:
-            raise InputError(key, f"{path.name}: station {p:g} mm has other angles than "
-                             f"station {positions[0]:g} mm")
+            raise InputError(
+                key,
+                f"{path.name}: station {p:g} mm has other angles than station {positions[0]:g} mm",
+            )
     return {
         "measured_positions": tuple(positions),
         "measured_angles": tuple(math.radians(a) for a in angles),

@@ -72,8 +72,9 @@ def _flank_radii(profile: CircularSplineProfile, samples: int) -> np.ndarray:
     return np.linspace(profile.tip_radius, profile.root_radius, samples)
 
 
-def space_vertices(profile: CircularSplineProfile, axis: float = 0.0,
-                   samples: int = FLANK_SAMPLES) -> tuple[np.ndarray, list[str]]:
+def space_vertices(
+    profile: CircularSplineProfile, axis: float = 0.0, samples: int = FLANK_SAMPLES
+) -> tuple[np.ndarray, list[str]]:
     """One closed tooth-space outline: ``(m, 3)`` rows (x, y, bulge) in mm and segment names.
 
     Order: left flank tip -> root, root arc (clockwise), right flank root -> tip, tip arc back to
@@ -90,13 +91,18 @@ def space_vertices(profile: CircularSplineProfile, axis: float = 0.0,
     bulge = np.zeros(2 * samples)
     bulge[samples - 1] = -math.tan(root_arc / 4.0)
     bulge[-1] = math.tan(tip_arc / 4.0)
-    seg = (["left_flank"] * (samples - 1) + ["root_arc"] + ["right_flank"] * (samples - 1)
-           + ["tip_arc"])
+    seg = (
+        ["left_flank"] * (samples - 1)
+        + ["root_arc"]
+        + ["right_flank"] * (samples - 1)
+        + ["tip_arc"]
+    )
     return np.column_stack([np.vstack([left, right]), bulge]), seg
 
 
-def ring_vertices(profile: CircularSplineProfile, tooth_count: int,
-                  samples: int = FLANK_SAMPLES) -> tuple[np.ndarray, list[str]]:
+def ring_vertices(
+    profile: CircularSplineProfile, tooth_count: int, samples: int = FLANK_SAMPLES
+) -> tuple[np.ndarray, list[str]]:
     """The whole inner (toothed) outline of the CS ring, clockwise from space 0's left flank.
 
     Per space ``j`` (axis ``2 pi j / z2``): left flank tip -> root, root arc, right flank root ->
@@ -118,8 +124,12 @@ def ring_vertices(profile: CircularSplineProfile, tooth_count: int,
         b[samples - 1] = root_b
         b[-1] = tip_b
         rows.append(np.column_stack([np.vstack([left, right]), b]))
-        seg += (["left_flank"] * (samples - 1) + ["root_arc"] + ["right_flank"] * (samples - 1)
-                + ["tip_arc"])
+        seg += (
+            ["left_flank"] * (samples - 1)
+            + ["root_arc"]
+            + ["right_flank"] * (samples - 1)
+            + ["tip_arc"]
+        )
     return np.vstack(rows), seg
 
 
@@ -142,8 +152,14 @@ def flank_chord_error(profile: CircularSplineProfile, samples: int = FLANK_SAMPL
 
 def _vertex_rows(v: np.ndarray, seg: list[str]) -> Iterator[list[str]]:
     for i, ((x, y, b), s) in enumerate(zip(v, seg, strict=True)):
-        yield [str(i), fmt(x, DECIMALS), fmt(y, DECIMALS), fmt(math.hypot(x, y), DECIMALS),
-               fmt(b, 12), s]
+        yield [
+            str(i),
+            fmt(x, DECIMALS),
+            fmt(y, DECIMALS),
+            fmt(math.hypot(x, y), DECIMALS),
+            fmt(b, 12),
+            s,
+        ]
 
 
 VERTEX_COLUMNS = ("vertex", "x_mm", "y_mm", "radius_mm", "bulge", "segment")
@@ -164,11 +180,20 @@ def write_conjugate_csv(section: SectionResult, path: Path) -> Path:
         order = np.argsort(e.radius)
         for i in order:
             x, y = e.points[i]
-            rows.append([name, fmt(e.t[i], 9), fmt(math.degrees(e.phi[i]), 6), fmt(x, DECIMALS),
-                         fmt(y, DECIMALS), fmt(math.hypot(x, y), DECIMALS),
-                         fmt(dev[i] * 1e3, 6)])
-    return write_csv(path, ("flank", "t", "phi_deg", "x_mm", "y_mm", "radius_mm",
-                            "deviation_um"), rows)
+            rows.append(
+                [
+                    name,
+                    fmt(e.t[i], 9),
+                    fmt(math.degrees(e.phi[i]), 6),
+                    fmt(x, DECIMALS),
+                    fmt(y, DECIMALS),
+                    fmt(math.hypot(x, y), DECIMALS),
+                    fmt(dev[i] * 1e3, 6),
+                ]
+            )
+    return write_csv(
+        path, ("flank", "t", "phi_deg", "x_mm", "y_mm", "radius_mm", "deviation_um"), rows
+    )
 
 
 def write_ring_csv(profile: CircularSplineProfile, tooth_count: int, path: Path) -> Path:
@@ -206,8 +231,9 @@ def _new_doc():
 
 def _rounded(v: np.ndarray) -> list[tuple[float, float, float]]:
     """Vertices rounded to the CSV's decimals, so the DXF holds exactly the CSV values."""
-    return [(round(float(x), DECIMALS), round(float(y), DECIMALS), round(float(b), 12))
-            for x, y, b in v]
+    return [
+        (round(float(x), DECIMALS), round(float(y), DECIMALS), round(float(b), 12)) for x, y, b in v
+    ]
 
 
 def _save(doc, path: Path) -> Path:
@@ -222,8 +248,9 @@ def write_section_dxf(section: SectionResult, path: Path, *, tooth_count: int) -
     doc = _new_doc()
     msp = doc.modelspace()
     v, _ = space_vertices(section.profile)
-    msp.add_lwpolyline(_rounded(v), format="xyb", close=True,
-                       dxfattribs={"layer": "CS_SPACE_FITTED"})
+    msp.add_lwpolyline(
+        _rounded(v), format="xyb", close=True, dxfattribs={"layer": "CS_SPACE_FITTED"}
+    )
     for side, layer in ((1, "CS_CONJUGATE_RIGHT"), (-1, "CS_CONJUGATE_LEFT")):
         e = section.envelope[side]
         pts = e.points[np.argsort(e.radius)]
@@ -235,10 +262,18 @@ def write_section_dxf(section: SectionResult, path: Path, *, tooth_count: int) -
     pitch_deg = 360.0 / tooth_count
     for radius in (prof.tip_radius, prof.root_radius):
         # ezdxf arcs run counter-clockwise from the +x axis; our angle a is 90 deg - that angle
-        msp.add_arc((0.0, 0.0), radius, 90.0 - pitch_deg, 90.0 + pitch_deg,
-                    dxfattribs={"layer": "CS_REFERENCE"})
-    msp.add_line((0.0, prof.tip_radius - 0.2), (0.0, prof.root_radius + 0.2),
-                 dxfattribs={"layer": "CS_REFERENCE"})
+        msp.add_arc(
+            (0.0, 0.0),
+            radius,
+            90.0 - pitch_deg,
+            90.0 + pitch_deg,
+            dxfattribs={"layer": "CS_REFERENCE"},
+        )
+    msp.add_line(
+        (0.0, prof.tip_radius - 0.2),
+        (0.0, prof.root_radius + 0.2),
+        dxfattribs={"layer": "CS_REFERENCE"},
+    )
     return _save(doc, path)
 
 

@@ -15,8 +15,15 @@ import os
 from pathlib import Path
 from typing import Any
 
-__all__ = ["MANIFEST_NAME", "FORMAT_VERSION", "sha256_file", "strainwave_version",
-           "build_manifest", "write_manifest", "verify_manifest"]
+__all__ = [
+    "MANIFEST_NAME",
+    "FORMAT_VERSION",
+    "sha256_file",
+    "strainwave_version",
+    "build_manifest",
+    "write_manifest",
+    "verify_manifest",
+]
 
 MANIFEST_NAME = "manifest.json"
 FORMAT_VERSION = 1
@@ -51,13 +58,21 @@ def strainwave_version() -> str:
 
 def _timestamp() -> str:
     epoch = os.environ.get("SOURCE_DATE_EPOCH")
-    now = (_dt.datetime.fromtimestamp(int(epoch), tz=_dt.UTC) if epoch
-           else _dt.datetime.now(tz=_dt.UTC))
+    now = (
+        _dt.datetime.fromtimestamp(int(epoch), tz=_dt.UTC)
+        if epoch
+        else _dt.datetime.now(tz=_dt.UTC)
+    )
     return now.replace(microsecond=0).isoformat().replace("+00:00", "Z")
 
 
-def build_manifest(out_dir: Path, *, input_text: str, input_name: str | None = None,
-                   extra: dict[str, Any] | None = None) -> dict[str, Any]:
+def build_manifest(
+    out_dir: Path,
+    *,
+    input_text: str,
+    input_name: str | None = None,
+    extra: dict[str, Any] | None = None,
+) -> dict[str, Any]:
     """The manifest of every regular file under ``out_dir`` except the manifest itself.
 
     Paths are relative, with ``/`` separators, sorted.
@@ -85,13 +100,19 @@ def build_manifest(out_dir: Path, *, input_text: str, input_name: str | None = N
     return data
 
 
-def write_manifest(out_dir: Path, *, input_text: str, input_name: str | None = None,
-                   extra: dict[str, Any] | None = None) -> Path:
+def write_manifest(
+    out_dir: Path,
+    *,
+    input_text: str,
+    input_name: str | None = None,
+    extra: dict[str, Any] | None = None,
+) -> Path:
     """Write ``out_dir/manifest.json`` (call it last: it lists the files present)."""
     data = build_manifest(out_dir, input_text=input_text, input_name=input_name, extra=extra)
     path = out_dir / MANIFEST_NAME
-    path.write_text(json.dumps(data, indent=2, sort_keys=True, ensure_ascii=False) + "\n",
-                    encoding="utf-8")
+    path.write_text(
+        json.dumps(data, indent=2, sort_keys=True, ensure_ascii=False) + "\n", encoding="utf-8"
+    )
     return path
 
 

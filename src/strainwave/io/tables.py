@@ -32,19 +32,35 @@ __all__ = [
 ]
 
 SECTION_COLUMNS = (
-    "section", "axial_position_mm", "w0_mm",
-    "theta2_right_deg", "theta2_left_deg", "space_width_mm", "x2",
-    "tip_radius_mm", "root_radius_mm",
-    "fit_max_deviation_right_um", "fit_max_deviation_left_um",
-    "min_backlash_spatial_right_um", "min_backlash_spatial_left_um",
-    "min_backlash_planar_right_um", "min_backlash_planar_left_um",
-    "mesh_start_spatial_right_deg", "mesh_end_spatial_right_deg",
-    "mesh_start_planar_right_deg", "mesh_end_planar_right_deg",
-    "interference_intervals_spatial", "interference_intervals_planar",
-    "conjugate_start_right_deg", "conjugate_end_right_deg",
-    "clearance_tip_to_root_major_mm", "clearance_root_to_tip_major_mm",
+    "section",
+    "axial_position_mm",
+    "w0_mm",
+    "theta2_right_deg",
+    "theta2_left_deg",
+    "space_width_mm",
+    "x2",
+    "tip_radius_mm",
+    "root_radius_mm",
+    "fit_max_deviation_right_um",
+    "fit_max_deviation_left_um",
+    "min_backlash_spatial_right_um",
+    "min_backlash_spatial_left_um",
+    "min_backlash_planar_right_um",
+    "min_backlash_planar_left_um",
+    "mesh_start_spatial_right_deg",
+    "mesh_end_spatial_right_deg",
+    "mesh_start_planar_right_deg",
+    "mesh_end_planar_right_deg",
+    "interference_intervals_spatial",
+    "interference_intervals_planar",
+    "conjugate_start_right_deg",
+    "conjugate_end_right_deg",
+    "clearance_tip_to_root_major_mm",
+    "clearance_root_to_tip_major_mm",
     "clearance_tip_to_tip_minor_mm",
-    "engaged_pairs_min", "engaged_pairs_max", "engaged_pairs_mean",
+    "engaged_pairs_min",
+    "engaged_pairs_max",
+    "engaged_pairs_mean",
 )
 
 
@@ -83,24 +99,39 @@ def section_rows(result: DesignResult) -> list[list[str]]:
         ci = s.conjugate_interval[1]
         rc = s.radial_clearance
         ep = s.engaged_pairs
-        rows.append([
-            str(s.index), fmt(s.axial_position, 4), fmt(s.w0, 6),
-            fmt(math.degrees(s.profile.theta2_right), 6),
-            fmt(math.degrees(s.profile.theta2_left), 6),
-            fmt(s.space_width, 6), fmt(s.x2, 6),
-            fmt(s.profile.tip_radius, 6), fmt(s.profile.root_radius, 6),
-            fmt(s.fit[1].max_deviation * 1e3, 4), fmt(s.fit[-1].max_deviation * 1e3, 4),
-            fmt(s.flanks[1].min_backlash * 1e3, 4), fmt(s.flanks[-1].min_backlash * 1e3, 4),
-            fmt(s.planar_flanks[1].min_backlash * 1e3, 4),
-            fmt(s.planar_flanks[-1].min_backlash * 1e3, 4),
-            _deg(mi[0] if mi else None), _deg(mi[1] if mi else None),
-            _deg(pi_[0] if pi_ else None), _deg(pi_[1] if pi_ else None),
-            _intervals_deg(_both(s.flanks)), _intervals_deg(_both(s.planar_flanks)),
-            _deg(ci[0] if ci else None), _deg(ci[1] if ci else None),
-            fmt(rc["tip_to_root_major_mm"], 6), fmt(rc["root_to_tip_major_mm"], 6),
-            fmt(rc["tip_to_tip_minor_mm"], 6),
-            str(int(ep["min"])), str(int(ep["max"])), fmt(ep["mean"], 4),
-        ])
+        rows.append(
+            [
+                str(s.index),
+                fmt(s.axial_position, 4),
+                fmt(s.w0, 6),
+                fmt(math.degrees(s.profile.theta2_right), 6),
+                fmt(math.degrees(s.profile.theta2_left), 6),
+                fmt(s.space_width, 6),
+                fmt(s.x2, 6),
+                fmt(s.profile.tip_radius, 6),
+                fmt(s.profile.root_radius, 6),
+                fmt(s.fit[1].max_deviation * 1e3, 4),
+                fmt(s.fit[-1].max_deviation * 1e3, 4),
+                fmt(s.flanks[1].min_backlash * 1e3, 4),
+                fmt(s.flanks[-1].min_backlash * 1e3, 4),
+                fmt(s.planar_flanks[1].min_backlash * 1e3, 4),
+                fmt(s.planar_flanks[-1].min_backlash * 1e3, 4),
+                _deg(mi[0] if mi else None),
+                _deg(mi[1] if mi else None),
+                _deg(pi_[0] if pi_ else None),
+                _deg(pi_[1] if pi_ else None),
+                _intervals_deg(_both(s.flanks)),
+                _intervals_deg(_both(s.planar_flanks)),
+                _deg(ci[0] if ci else None),
+                _deg(ci[1] if ci else None),
+                fmt(rc["tip_to_root_major_mm"], 6),
+                fmt(rc["root_to_tip_major_mm"], 6),
+                fmt(rc["tip_to_tip_minor_mm"], 6),
+                str(int(ep["min"])),
+                str(int(ep["max"])),
+                fmt(ep["mean"], 4),
+            ]
+        )
     return rows
 
 
@@ -130,8 +161,10 @@ def write_backlash_map(result: DesignResult, path: Path) -> Path:
     ``s{k:02d}_{spatial|planar}_{right|left}_um``; ``inf`` where the tooth is disengaged.
     """
     g = result.geometry
-    cols: list[list[str]] = [[fmt(math.degrees(p), 4) for p in result.phi],
-                             [fmt(math.degrees(p), 6) for p in wg_angle(result.phi, g.z1, g.z2)]]
+    cols: list[list[str]] = [
+        [fmt(math.degrees(p), 4) for p in result.phi],
+        [fmt(math.degrees(p), 6) for p in wg_angle(result.phi, g.z1, g.z2)],
+    ]
     header = ["phi_deg", "wg_angle_deg"]
     for s in result.sections:
         for name, flanks in (("spatial", s.flanks), ("planar", s.planar_flanks)):
@@ -175,7 +208,8 @@ def write_engaged_pairs(result: DesignResult, path: Path) -> Path:
     wg = wg_angle(offsets, g.z1, g.z2)
     keys = ["all_spatial", "all_planar"] + [k for k in counts if not k.startswith("all_")]
     header = ["wg_angle_deg", "tooth0_phi_deg"] + [f"{k}_pairs" for k in keys]
-    rows = ([fmt(math.degrees(w), 6), fmt(math.degrees(o), 4)]
-            + [str(int(counts[k][i])) for k in keys]
-            for i, (w, o) in enumerate(zip(wg, offsets, strict=True)))
+    rows = (
+        [fmt(math.degrees(w), 6), fmt(math.degrees(o), 4)] + [str(int(counts[k][i])) for k in keys]
+        for i, (w, o) in enumerate(zip(wg, offsets, strict=True))
+    )
     return write_csv(path, header, rows)

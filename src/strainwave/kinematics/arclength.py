@@ -21,8 +21,13 @@ class ArcLengthMap:
     points (error ~h^4); the inverse is a spline polished by Newton steps to 1e-11 rad.
     """
 
-    def __init__(self, speed: Callable[[FloatArray], FloatArray], scale: float,
-                 samples: int = 4096, polish_steps: int = 3) -> None:
+    def __init__(
+        self,
+        speed: Callable[[FloatArray], FloatArray],
+        scale: float,
+        samples: int = 4096,
+        polish_steps: int = 3,
+    ) -> None:
         self.speed = speed
         self.scale = scale
         self._polish = polish_steps

@@ -43,8 +43,7 @@ class EllipticalCamCurve(NeutralCurve):
     neutral_radius : r_m, mm.  w0 : major-axis displacement, mm.  delta : offset, mm.
     """
 
-    def __init__(self, neutral_radius: float, w0: float, delta: float,
-                 samples: int = 4096) -> None:
+    def __init__(self, neutral_radius: float, w0: float, delta: float, samples: int = 4096) -> None:
         self.neutral_radius = neutral_radius
         self.w0 = w0
         self.delta = delta
@@ -64,8 +63,9 @@ class EllipticalCamCurve(NeutralCurve):
                 f"length 2 pi r_m with an offset of {delta:.3f} mm (bearing + half wall); the "
                 "bearing is too thick for this deformation",
             )
-        self.b = float(brentq(lambda b: ellipse_perimeter(a, b) - target, 1e-6 * a, a,
-                              xtol=1e-14, rtol=1e-15))
+        self.b = float(
+            brentq(lambda b: ellipse_perimeter(a, b) - target, 1e-6 * a, a, xtol=1e-14, rtol=1e-15)
+        )
         self._map = ArcLengthMap(self._speed, 1.0 / neutral_radius, samples)
         self.length_excess = self._map.total_length / (2 * math.pi * neutral_radius) - 1.0
 
@@ -153,8 +153,13 @@ class TwoDiscShape(ShapeFunction):
         self._rc = rc
         u = self.gamma - math.pi / 2
         su, cu = math.sin(u), math.cos(u)
-        m = np.array([[1.0, cu, u * su / 2], [0.0, -su, (su + u * cu) / 2],
-                      [0.0, -cu, (2 * cu - u * su) / 2]])
+        m = np.array(
+            [
+                [1.0, cu, u * su / 2],
+                [0.0, -su, (su + u * cu) / 2],
+                [0.0, -cu, (2 * cu - u * su) / 2],
+            ]
+        )
         g = np.array([float(self._disc(np.array(self.gamma), k, rc)) for k in range(3)])
         self._coef = tuple(np.linalg.solve(m, g))
 

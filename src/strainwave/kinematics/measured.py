@@ -8,7 +8,6 @@ angle it is a periodic cubic spline (:class:`~strainwave.kinematics.shapes.Table
 from __future__ import annotations
 
 import numpy as np
-
 from scipy.interpolate import CubicSpline
 
 from ..errors import InputError
@@ -46,6 +45,8 @@ def measured_w0(wg: WaveGeneratorParams, waves: int, position: float) -> float:
     spline = CubicSpline(np.append(ang, ang[0] + period), np.append(w, w[0]), bc_type="periodic")
     w0 = float(spline(0.0))
     if w0 <= 0:
-        raise InputError("wave_generator.measured_file",
-                         f"w(0) = {w0:.4f} mm at l = {position:.2f} mm: the major axis must bulge out")
+        raise InputError(
+            "wave_generator.measured_file",
+            f"w(0) = {w0:.4f} mm at l = {position:.2f} mm: the major axis must bulge out",
+        )
     return w0

@@ -20,8 +20,17 @@ from matplotlib.axes import Axes
 from matplotlib.colors import ListedColormap, SymLogNorm
 from matplotlib.figure import Figure
 
-__all__ = ["RC", "COLORS", "styled", "save_figure", "new_axes", "backlash_cmap", "backlash_norm",
-           "phi_deg", "section_label"]
+__all__ = [
+    "RC",
+    "COLORS",
+    "styled",
+    "save_figure",
+    "new_axes",
+    "backlash_cmap",
+    "backlash_norm",
+    "phi_deg",
+    "section_label",
+]
 
 RC = {
     "svg.hashsalt": "strainwave",  # fixed ids in the SVG instead of random uuids

@@ -15,8 +15,15 @@ from matplotlib.patches import Patch, Rectangle
 
 from ._style import COLORS, backlash_cmap, backlash_norm, new_axes, phi_deg, section_label, styled
 
-__all__ = ["plot_backlash_map", "plot_backlash_curve", "plot_meshing_intervals",
-           "engaged_phi_range", "flanks_mirror_symmetric", "mesh_phi_range", "core_phi_range"]
+__all__ = [
+    "plot_backlash_map",
+    "plot_backlash_curve",
+    "plot_meshing_intervals",
+    "engaged_phi_range",
+    "flanks_mirror_symmetric",
+    "mesh_phi_range",
+    "core_phi_range",
+]
 
 
 def _flanks(section, design: str) -> dict:
@@ -55,8 +62,12 @@ def core_phi_range(result, side: int = 1) -> tuple[float, float]:
     """(lo, hi) deg of the main contact zone: the meshing intervals of both designs and the
     interference intervals that overlap them widened by their own length (an interference run
     far from the zone, e.g. at disengagement, is left out)."""
-    mesh = [iv for s in result.sections for fl in (s.flanks, s.planar_flanks)
-            for iv in fl[side].mesh_intervals]
+    mesh = [
+        iv
+        for s in result.sections
+        for fl in (s.flanks, s.planar_flanks)
+        for iv in fl[side].mesh_intervals
+    ]
     if not mesh:
         return mesh_phi_range(result, side)
     lo, hi = min(a for a, _ in mesh), max(b for _, b in mesh)
@@ -97,9 +108,16 @@ def _section_edges(result) -> tuple[np.ndarray, np.ndarray]:
 
 
 @styled
-def plot_backlash_map(result, ax: Axes | None = None, *, design: str = "spatial",
-                      side: int = 1, norm=None, xlim: tuple[float, float] | None = None,
-                      legend: bool = True) -> Axes:
+def plot_backlash_map(
+    result,
+    ax: Axes | None = None,
+    *,
+    design: str = "spatial",
+    side: int = 1,
+    norm=None,
+    xlim: tuple[float, float] | None = None,
+    legend: bool = True,
+) -> Axes:
     """Signed backlash (um) of one flank over phi (x) and the axial position (y).
 
     Colour: :func:`~strainwave.plot._style.backlash_norm` (shared by every section and both
@@ -116,18 +134,34 @@ def plot_backlash_map(result, ax: Axes | None = None, *, design: str = "spatial"
     order = np.argsort(pos)
     z = np.array([_flanks(result.sections[k], design)[side].backlash for k in order]) * 1e3
     z = np.ma.masked_invalid(z)
-    mesh = ax.pcolormesh(x_edges, y_edges, z, cmap=backlash_cmap(), norm=norm,
-                         shading="flat", rasterized=True)
+    mesh = ax.pcolormesh(
+        x_edges, y_edges, z, cmap=backlash_cmap(), norm=norm, shading="flat", rasterized=True
+    )
     for rank, k in enumerate(order):
         fl = _flanks(result.sections[k], design)[side]
         y0, h = y_edges[rank], y_edges[rank + 1] - y_edges[rank]
         for lo, hi in fl.mesh_intervals:
-            ax.add_patch(Rectangle((math.degrees(lo) - step / 2, y0), math.degrees(hi - lo) + step,
-                                   h, facecolor=COLORS["mesh"], edgecolor="none"))
+            ax.add_patch(
+                Rectangle(
+                    (math.degrees(lo) - step / 2, y0),
+                    math.degrees(hi - lo) + step,
+                    h,
+                    facecolor=COLORS["mesh"],
+                    edgecolor="none",
+                )
+            )
         for lo, hi in fl.interference_intervals:
-            ax.add_patch(Rectangle((math.degrees(lo) - step / 2, y0), math.degrees(hi - lo) + step,
-                                   h, facecolor="none", edgecolor="black", hatch="////",
-                                   linewidth=0.6))
+            ax.add_patch(
+                Rectangle(
+                    (math.degrees(lo) - step / 2, y0),
+                    math.degrees(hi - lo) + step,
+                    h,
+                    facecolor="none",
+                    edgecolor="black",
+                    hatch="////",
+                    linewidth=0.6,
+                )
+            )
     ax.set_ylim(y_edges[0], y_edges[-1])
     if xlim is None:
         lo, hi = engaged_phi_range(result)
@@ -146,20 +180,35 @@ def plot_backlash_map(result, ax: Axes | None = None, *, design: str = "spatial"
     ax.set_title(f"{design} design, {flank} flank")
     if legend:
         thr = result.params.analysis.backlash_threshold * 1e3
-        ax.legend(handles=[
-            Patch(facecolor=COLORS["mesh"], label=f"meshing |j| ≤ {thr:g} μm"),
-            Patch(facecolor="none", edgecolor="black", hatch="////",
-                  label=f"interference j < −{thr:g} μm"),
-            Patch(facecolor="white", edgecolor="0.5", label="disengaged (blank)"),
-        ], loc="upper right", framealpha=0.9)
+        ax.legend(
+            handles=[
+                Patch(facecolor=COLORS["mesh"], label=f"meshing |j| ≤ {thr:g} μm"),
+                Patch(
+                    facecolor="none",
+                    edgecolor="black",
+                    hatch="////",
+                    label=f"interference j < −{thr:g} μm",
+                ),
+                Patch(facecolor="white", edgecolor="0.5", label="disengaged (blank)"),
+            ],
+            loc="upper right",
+            framealpha=0.9,
+        )
     ax.backlash_mappable = mesh  # type: ignore[attr-defined]
     return ax
 
 
 @styled
-def plot_backlash_curve(result, section_index: int, ax: Axes | None = None, *,
-                        side: int = 1, xlim: tuple[float, float] | None = None,
-                        ylim: tuple[float, float] | None = None, legend: bool = True) -> Axes:
+def plot_backlash_curve(
+    result,
+    section_index: int,
+    ax: Axes | None = None,
+    *,
+    side: int = 1,
+    xlim: tuple[float, float] | None = None,
+    ylim: tuple[float, float] | None = None,
+    legend: bool = True,
+) -> Axes:
     """Backlash (um) against phi of one section, spatial and planar, meshing intervals shaded."""
     ax = new_axes(ax, (5.0, 3.2))
     s = result.section(section_index)
@@ -174,8 +223,14 @@ def plot_backlash_curve(result, section_index: int, ax: Axes | None = None, *,
         j = np.where(np.isfinite(fl.backlash), fl.backlash * 1e3, np.nan)
         ax.plot(phi[view], j[view], style, color=color, linewidth=1.1, label=f"{design} design")
         for n, (lo, hi) in enumerate(fl.mesh_intervals):
-            ax.axvspan(math.degrees(lo), math.degrees(hi), color=color, alpha=0.15, linewidth=0,
-                       label=f"{design} meshing" if n == 0 else None)
+            ax.axvspan(
+                math.degrees(lo),
+                math.degrees(hi),
+                color=color,
+                alpha=0.15,
+                linewidth=0,
+                label=f"{design} meshing" if n == 0 else None,
+            )
     ax.axhline(0.0, color="black", linewidth=0.6)
     ax.axhspan(-thr, thr, color="0.6", alpha=0.25, linewidth=0)
     ax.set_xlim(*xlim)
@@ -204,11 +259,18 @@ def plot_meshing_intervals(result, ax: Axes | None = None, *, side: int = 1) -> 
             y = s.index + dy - h / 2
             bars = [(math.degrees(lo), math.degrees(hi - lo)) for lo, hi in fl.mesh_intervals]
             ax.broken_barh(bars, (y, h), facecolor=COLORS[design], edgecolor="none")
-            bad = [(math.degrees(lo), math.degrees(hi - lo))
-                   for lo, hi in fl.interference_intervals]
+            bad = [
+                (math.degrees(lo), math.degrees(hi - lo)) for lo, hi in fl.interference_intervals
+            ]
             if bad:
-                ax.broken_barh(bad, (y, h), facecolor="none", edgecolor=COLORS["interference"],
-                               hatch="////", linewidth=0.6)
+                ax.broken_barh(
+                    bad,
+                    (y, h),
+                    facecolor="none",
+                    edgecolor=COLORS["interference"],
+                    hatch="////",
+                    linewidth=0.6,
+                )
     ax.set_yticks([s.index for s in result.sections])
     ax.set_yticklabels([section_label(s) for s in result.sections])
     ax.set_ylim(len(result.sections) + 0.7, 0.3)
@@ -217,11 +279,19 @@ def plot_meshing_intervals(result, ax: Axes | None = None, *, side: int = 1) -> 
     ax.set_xlim(lo - pad, hi + pad)
     ax.set_xlabel("FS tooth position φ from the WG major axis (deg)")
     thr = result.params.analysis.backlash_threshold * 1e3
-    ax.legend(handles=[Patch(facecolor=COLORS["spatial"], label="spatial meshing"),
-                       Patch(facecolor=COLORS["planar"], label="planar meshing"),
-                       Patch(facecolor="none", edgecolor=COLORS["interference"], hatch="////",
-                             label=f"interference (j < −{thr:g} μm)")],
-              loc="lower right", framealpha=0.9)
-    ax.set_title(f"meshing intervals, {'right' if side > 0 else 'left'} flank "
-                 f"(|j| ≤ {thr:g} μm)")
+    ax.legend(
+        handles=[
+            Patch(facecolor=COLORS["spatial"], label="spatial meshing"),
+            Patch(facecolor=COLORS["planar"], label="planar meshing"),
+            Patch(
+                facecolor="none",
+                edgecolor=COLORS["interference"],
+                hatch="////",
+                label=f"interference (j < −{thr:g} μm)",
+            ),
+        ],
+        loc="lower right",
+        framealpha=0.9,
+    )
+    ax.set_title(f"meshing intervals, {'right' if side > 0 else 'left'} flank (|j| ≤ {thr:g} μm)")
     return ax

@@ -31,9 +31,17 @@ from .sections import (
 )
 from .snapshot import plot_meshing_snapshot, snapshot_legend_handles, snapshot_material_angles
 
-__all__ = ["FigureSpec", "FIGURES", "backlash_map_figure", "backlash_curves_figure",
-           "meshing_intervals_figure", "section_parameters_figure", "fit_deviation_figure",
-           "neutral_curves_figure", "meshing_snapshot_figure"]
+__all__ = [
+    "FigureSpec",
+    "FIGURES",
+    "backlash_map_figure",
+    "backlash_curves_figure",
+    "meshing_intervals_figure",
+    "section_parameters_figure",
+    "fit_deviation_figure",
+    "neutral_curves_figure",
+    "meshing_snapshot_figure",
+]
 
 
 def _mirror_note(result) -> str:
@@ -51,8 +59,9 @@ def backlash_map_figure(result) -> Figure:
     for ax, design in zip(axs, ("spatial", "planar"), strict=True):
         plot_backlash_map(result, ax, design=design, norm=norm, legend=design == "spatial")
     axs[0].set_xlabel("")
-    cb = fig.colorbar(axs[0].backlash_mappable, ax=list(axs), shrink=0.9, extend="neither",
-                      pad=0.02)
+    cb = fig.colorbar(
+        axs[0].backlash_mappable, ax=list(axs), shrink=0.9, extend="neither", pad=0.02
+    )
     vmax = norm.vmax
     ticks = [0.0]
     v = norm.linthresh
@@ -82,20 +91,27 @@ def backlash_curves_figure(result) -> Figure:
             jmin = min(jmin, fl[1].min_backlash * 1e3)
     ylim = (min(-2.0, 1.15 * jmin), max(10.0, -2.5 * jmin))
     for ax, s in zip(axs, result.sections, strict=False):
-        plot_backlash_curve(result, s.index, ax, xlim=(lo - pad, hi + pad), ylim=ylim,
-                            legend=False)
+        plot_backlash_curve(result, s.index, ax, xlim=(lo - pad, hi + pad), ylim=ylim, legend=False)
         ax.set_xlabel("")
         ax.set_ylabel("")
     for ax in axs[n:]:
         ax.set_visible(False)
     thr = result.params.analysis.backlash_threshold * 1e3
-    handles = [Line2D([], [], color=COLORS["spatial"], label="spatial design"),
-               Line2D([], [], color=COLORS["planar"], linestyle="--", label="planar design"),
-               Patch(facecolor=COLORS["spatial"], alpha=0.15, label="spatial meshing"),
-               Patch(facecolor=COLORS["planar"], alpha=0.15, label="planar meshing"),
-               Patch(facecolor="0.6", alpha=0.25, label=f"±{thr:g} μm (meshing band)")]
-    fig.legend(handles=handles, loc="outside upper center", ncol=5, frameon=False,
-               title=f"Backlash per section: {_mirror_note(result)}", title_fontsize=9)
+    handles = [
+        Line2D([], [], color=COLORS["spatial"], label="spatial design"),
+        Line2D([], [], color=COLORS["planar"], linestyle="--", label="planar design"),
+        Patch(facecolor=COLORS["spatial"], alpha=0.15, label="spatial meshing"),
+        Patch(facecolor=COLORS["planar"], alpha=0.15, label="planar meshing"),
+        Patch(facecolor="0.6", alpha=0.25, label=f"±{thr:g} μm (meshing band)"),
+    ]
+    fig.legend(
+        handles=handles,
+        loc="outside upper center",
+        ncol=5,
+        frameon=False,
+        title=f"Backlash per section: {_mirror_note(result)}",
+        title_fontsize=9,
+    )
     fig.supxlabel("FS tooth position φ from the WG major axis (deg)", fontsize=8.5)
     fig.supylabel("backlash j (μm)", fontsize=8.5)
     return fig
@@ -158,10 +174,15 @@ def meshing_snapshot_figure(result, sections: list[int] | None = None) -> Figure
                 ax.set_xlabel("")
             if c != 0:
                 ax.set_ylabel("")
-    fig.legend(handles=snapshot_legend_handles(), loc="outside upper center", ncol=3,
-               frameon=False, title_fontsize=9,
-               title="Meshing snapshot at true scale; each window is centred on the section's "
-                     "meshing zone and turned so that its centre points up")
+    fig.legend(
+        handles=snapshot_legend_handles(),
+        loc="outside upper center",
+        ncol=3,
+        frameon=False,
+        title_fontsize=9,
+        title="Meshing snapshot at true scale; each window is centred on the section's "
+        "meshing zone and turned so that its centre points up",
+    )
     return fig
 
 
@@ -176,29 +197,54 @@ class FigureSpec:
 
 
 FIGURES: list[FigureSpec] = [
-    FigureSpec("backlash_map", "Backlash map",
-               "Signed backlash over the FS tooth position φ and the axial position, spatial "
-               "design on top and planar below, on one colour scale (μm). Amber: meshing; "
-               "hatched: interference; blank: the tooth is out of the space (disengaged).",
-               backlash_map_figure),
-    FigureSpec("backlash_curves", "Backlash per section",
-               "Backlash against φ per section, spatial (solid) against planar (dashed), with "
-               "each design's meshing intervals shaded.", backlash_curves_figure),
-    FigureSpec("meshing_intervals", "Meshing intervals",
-               "The φ intervals in which each section meshes (|j| ≤ threshold), spatial against "
-               "planar; hatched: interference.", meshing_intervals_figure),
-    FigureSpec("section_parameters", "θ2, space width and x2 along the axis",
-               "The fitted CS involute of every section against the axial position; dashed: "
-               "the planar design's single profile.", section_parameters_figure),
-    FigureSpec("fit_deviation", "Fit deviation along the flank",
-               "Normal distance from the theoretical conjugate points to the fitted involute "
-               "(μm) along the CS flank, per section.", fit_deviation_figure),
-    FigureSpec("neutral_curves", "Neutral curves",
-               "Left: the deformed neutral curves with the radial deviation from the circle "
-               "exaggerated (factor in the title). Right: the radial displacement at true scale.",
-               neutral_curves_figure),
-    FigureSpec("meshing_snapshot", "Meshing snapshot",
-               "FS teeth in the CS spaces at three WG angles (one FS pitch apart by thirds), "
-               "true scale, for the open end, the middle and the diaphragm end.",
-               meshing_snapshot_figure),
+    FigureSpec(
+        "backlash_map",
+        "Backlash map",
+        "Signed backlash over the FS tooth position φ and the axial position, spatial "
+        "design on top and planar below, on one colour scale (μm). Amber: meshing; "
+        "hatched: interference; blank: the tooth is out of the space (disengaged).",
+        backlash_map_figure,
+    ),
+    FigureSpec(
+        "backlash_curves",
+        "Backlash per section",
+        "Backlash against φ per section, spatial (solid) against planar (dashed), with "
+        "each design's meshing intervals shaded.",
+        backlash_curves_figure,
+    ),
+    FigureSpec(
+        "meshing_intervals",
+        "Meshing intervals",
+        "The φ intervals in which each section meshes (|j| ≤ threshold), spatial against "
+        "planar; hatched: interference.",
+        meshing_intervals_figure,
+    ),
+    FigureSpec(
+        "section_parameters",
+        "θ2, space width and x2 along the axis",
+        "The fitted CS involute of every section against the axial position; dashed: "
+        "the planar design's single profile.",
+        section_parameters_figure,
+    ),
+    FigureSpec(
+        "fit_deviation",
+        "Fit deviation along the flank",
+        "Normal distance from the theoretical conjugate points to the fitted involute "
+        "(μm) along the CS flank, per section.",
+        fit_deviation_figure,
+    ),
+    FigureSpec(
+        "neutral_curves",
+        "Neutral curves",
+        "Left: the deformed neutral curves with the radial deviation from the circle "
+        "exaggerated (factor in the title). Right: the radial displacement at true scale.",
+        neutral_curves_figure,
+    ),
+    FigureSpec(
+        "meshing_snapshot",
+        "Meshing snapshot",
+        "FS teeth in the CS spaces at three WG angles (one FS pitch apart by thirds), "
+        "true scale, for the open end, the middle and the diaphragm end.",
+        meshing_snapshot_figure,
+    ),
 ]

@@ -10,15 +10,29 @@ from matplotlib.axes import Axes
 
 from ._style import COLORS, new_axes, section_label, styled
 
-__all__ = ["QUANTITIES", "plot_section_quantity", "plot_fit_deviation", "plot_neutral_curves",
-           "plot_radial_displacement", "section_colors", "exaggeration_factor"]
+__all__ = [
+    "QUANTITIES",
+    "plot_section_quantity",
+    "plot_fit_deviation",
+    "plot_neutral_curves",
+    "plot_radial_displacement",
+    "section_colors",
+    "exaggeration_factor",
+]
 
 QUANTITIES = {
-    "theta2": ("θ2 (deg)", "space half angle θ2 on the pitch circle",
-               lambda s: math.degrees(s.profile.theta2_right),
-               lambda p: math.degrees(p.profile.theta2_right)),
-    "space_width": ("e2 (mm)", "space width e2 on the pitch circle",
-                    lambda s: s.space_width, lambda p: p.space_width),
+    "theta2": (
+        "θ2 (deg)",
+        "space half angle θ2 on the pitch circle",
+        lambda s: math.degrees(s.profile.theta2_right),
+        lambda p: math.degrees(p.profile.theta2_right),
+    ),
+    "space_width": (
+        "e2 (mm)",
+        "space width e2 on the pitch circle",
+        lambda s: s.space_width,
+        lambda p: p.space_width,
+    ),
     "x2": ("x2 (–)", "CS profile shift coefficient x2", lambda s: s.x2, lambda p: p.x2),
 }
 
@@ -39,8 +53,13 @@ def plot_section_quantity(result, quantity: str, ax: Axes | None = None) -> Axes
     pos = [s.axial_position for s in result.sections]
     val = [get(s) for s in result.sections]
     ax.plot(pos, val, "o-", color=COLORS["spatial"], markersize=3.5, label="spatial (per section)")
-    ax.axhline(get_planar(result.planar), color=COLORS["planar"], linestyle="--", linewidth=1.0,
-               label=f"planar (section {result.planar.reference_section} everywhere)")
+    ax.axhline(
+        get_planar(result.planar),
+        color=COLORS["planar"],
+        linestyle="--",
+        linewidth=1.0,
+        label=f"planar (section {result.planar.reference_section} everywhere)",
+    )
     ax.set_xlabel("axial position l from the diaphragm (mm)")
     ax.set_ylabel(label)
     ax.set_title(title)
@@ -56,12 +75,19 @@ def plot_fit_deviation(result, ax: Axes | None = None, *, side: int = 1) -> Axes
     for s, c in zip(result.sections, colors, strict=True):
         f = s.fit[side]
         order = np.argsort(f.radius)
-        ax.plot(f.radius[order], f.deviation[order] * 1e3, color=c, linewidth=1.1,
-                label=f"{section_label(s)}  (max {f.max_deviation * 1e3:.2f} μm)")
+        ax.plot(
+            f.radius[order],
+            f.deviation[order] * 1e3,
+            color=c,
+            linewidth=1.1,
+            label=f"{section_label(s)}  (max {f.max_deviation * 1e3:.2f} μm)",
+        )
     ax.set_xlabel("radius R on the CS flank (mm)")
     ax.set_ylabel("conjugate − fitted involute, normal (μm)")
-    ax.set_title(f"fit deviation, {'right' if side > 0 else 'left'} flank "
-                 f"({result.params.analysis.fit_method.value} fit; > 0: involute is clear)")
+    ax.set_title(
+        f"fit deviation, {'right' if side > 0 else 'left'} flank "
+        f"({result.params.analysis.fit_method.value} fit; > 0: involute is clear)"
+    )
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     return ax
 
@@ -96,9 +122,16 @@ def plot_neutral_curves(result, ax: Axes | None = None, *, factor: float | None 
     ax.set_xlabel("x (mm), WG frame")
     ax.set_ylabel("y (mm), +y = WG major axis")
     ax.set_title(f"neutral curves, radial deviation ×{factor:g} (exaggerated)")
-    ax.text(0.5, 0.5, f"dotted: undeformed circle\nr_m = {rm:.3f} mm\n"
-            "colours: sections\n(legend on the right)", transform=ax.transAxes,
-            ha="center", va="center", fontsize=7, color="0.3")
+    ax.text(
+        0.5,
+        0.5,
+        f"dotted: undeformed circle\nr_m = {rm:.3f} mm\ncolours: sections\n(legend on the right)",
+        transform=ax.transAxes,
+        ha="center",
+        va="center",
+        fontsize=7,
+        color="0.3",
+    )
     return ax
 
 
@@ -108,11 +141,17 @@ def plot_radial_displacement(result, ax: Axes | None = None) -> Axes:
     ax = new_axes(ax, (5.0, 3.4))
     rm = result.geometry.neutral_radius
     phi = np.linspace(-math.pi / 2, math.pi / 2, 361)
-    for s, c, curve in zip(result.sections, section_colors(len(result.sections)), result.curves,
-                           strict=True):
+    for s, c, curve in zip(
+        result.sections, section_colors(len(result.sections)), result.curves, strict=True
+    ):
         fr = curve.frame(phi)
-        ax.plot(np.degrees(phi), fr.radius - rm, color=c, linewidth=1.0,
-                label=f"{section_label(s)}, w0 = {s.w0:.4f} mm")
+        ax.plot(
+            np.degrees(phi),
+            fr.radius - rm,
+            color=c,
+            linewidth=1.0,
+            label=f"{section_label(s)}, w0 = {s.w0:.4f} mm",
+        )
     ax.axhline(0.0, color="black", linewidth=0.6)
     ax.set_xlabel("material angle φ from the WG major axis (deg)")
     ax.set_ylabel("radial displacement |P| − r_m (mm)")

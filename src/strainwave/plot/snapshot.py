@@ -46,17 +46,20 @@ def fs_tooth_outline(geometry, samples: int = 24) -> np.ndarray:
         a = np.linspace(a0, a1, n)
         return np.stack([radius * np.sin(a), radius * np.cos(a) - rm], axis=-1)
 
-    return np.vstack([
-        arc(r_in, half, -half, INNER_RIM_POINTS),
-        arc(g.rf1, -half, -g_root),
-        left,
-        right[::-1],
-        arc(g.rf1, g_root, half),
-    ])
+    return np.vstack(
+        [
+            arc(r_in, half, -half, INNER_RIM_POINTS),
+            arc(g.rf1, -half, -g_root),
+            left,
+            right[::-1],
+            arc(g.rf1, g_root, half),
+        ]
+    )
 
 
-def cs_outline(profile, spaces: np.ndarray, z2: int, outer: float,
-               arc_points: int = 8) -> np.ndarray:
+def cs_outline(
+    profile, spaces: np.ndarray, z2: int, outer: float, arc_points: int = 8
+) -> np.ndarray:
     """CS material around consecutive ``spaces`` as a closed polygon ``(m, 2)`` (CS frame)."""
     r = np.linspace(profile.tip_radius, profile.root_radius, 24)
     eta_l, eta_r = profile.half_angle(r, -1), profile.half_angle(r, 1)
@@ -69,8 +72,11 @@ def cs_outline(profile, spaces: np.ndarray, z2: int, outer: float,
     for k, j in enumerate(spaces):
         axis = pitch * j
         radii += [r, np.full(arc_points, profile.root_radius), r[::-1]]
-        angles += [axis - eta_l, np.linspace(axis - eta_l[-1], axis + eta_r[-1], arc_points),
-                   axis + eta_r[::-1]]
+        angles += [
+            axis - eta_l,
+            np.linspace(axis - eta_l[-1], axis + eta_r[-1], arc_points),
+            axis + eta_r[::-1],
+        ]
         nxt = pitch * spaces[k + 1] - eta_l[0] if k + 1 < len(spaces) else last
         radii.append(np.full(arc_points, profile.tip_radius))
         angles.append(np.linspace(axis + eta_r[0], nxt, arc_points))
@@ -88,8 +94,15 @@ def snapshot_material_angles(result, count: int = 3) -> list[float]:
 
 
 @styled
-def plot_meshing_snapshot(result, section_index: int, phi0: float, ax: Axes | None = None, *,
-                          half_width_pitches: float = 2.6, title: bool = True) -> Axes:
+def plot_meshing_snapshot(
+    result,
+    section_index: int,
+    phi0: float,
+    ax: Axes | None = None,
+    *,
+    half_width_pitches: float = 2.6,
+    title: bool = True,
+) -> Axes:
     """FS teeth in the CS spaces of one section with tooth 0 at material angle ``phi0`` (rad).
 
     The WG angle is ``phi_H = -(z1/z2) phi0``.  Drawn at true scale (no exaggeration).
@@ -121,18 +134,39 @@ def plot_meshing_snapshot(result, section_index: int, phi0: float, ax: Axes | No
         x, y = rotate(p[..., 0], p[..., 1], -centre)
         return np.stack([x, y], axis=-1)
 
-    ax.add_patch(Polygon(local(cs), closed=True, facecolor=COLORS["cs"], edgecolor="0.25",
-                         linewidth=0.6, label="CS"))
+    ax.add_patch(
+        Polygon(
+            local(cs),
+            closed=True,
+            facecolor=COLORS["cs"],
+            edgecolor="0.25",
+            linewidth=0.6,
+            label="CS",
+        )
+    )
     # one polygon for all teeth: the outer (toothed) parts in order, then the inner rim back
     n_in = INNER_RIM_POINTS
     outer = pts[:, n_in:, :].reshape(-1, 2)
     inner = pts[::-1, :n_in, :].reshape(-1, 2)
-    ax.add_patch(Polygon(local(np.vstack([outer, inner])), closed=True, facecolor=COLORS["fs"],
-                         edgecolor=COLORS["fs_edge"], linewidth=0.6, alpha=0.85))
+    ax.add_patch(
+        Polygon(
+            local(np.vstack([outer, inner])),
+            closed=True,
+            facecolor=COLORS["fs"],
+            edgecolor=COLORS["fs_edge"],
+            linewidth=0.6,
+            alpha=0.85,
+        )
+    )
     # the WG major axis
     a = phi_h - centre
-    ax.plot([50 * math.sin(a), 54 * math.sin(a)], [50 * math.cos(a), 54 * math.cos(a)],
-            color="black", linestyle="--", linewidth=0.8)
+    ax.plot(
+        [50 * math.sin(a), 54 * math.sin(a)],
+        [50 * math.cos(a), 54 * math.cos(a)],
+        color="black",
+        linestyle="--",
+        linewidth=0.8,
+    )
     r_c = g.r2
     half_x = r_c * math.sin(span)
     ax.set_xlim(-half_x, half_x)
@@ -140,8 +174,9 @@ def plot_meshing_snapshot(result, section_index: int, phi0: float, ax: Axes | No
     ax.set_aspect("equal")
     ax.grid(False)
     if title:
-        ax.set_title(f"{section_label(s)}, WG angle φH = {math.degrees(phi_h) + 0.0:+.3f}°",
-                     fontsize=8)
+        ax.set_title(
+            f"{section_label(s)}, WG angle φH = {math.degrees(phi_h) + 0.0:+.3f}°", fontsize=8
+        )
     ax.set_xlabel("x′ tangential (mm)")
     ax.set_ylabel("y′ radial (mm)")
     return ax
@@ -151,6 +186,8 @@ def snapshot_legend_handles() -> list[Patch]:
     """Legend entries shared by the snapshot panels."""
     from matplotlib.lines import Line2D
 
-    return [Patch(facecolor=COLORS["cs"], edgecolor="0.25", label="circular spline (fitted)"),
-            Patch(facecolor=COLORS["fs"], edgecolor=COLORS["fs_edge"], label="flexspline teeth"),
-            Line2D([], [], color="black", linestyle="--", linewidth=0.8, label="WG major axis")]
+    return [
+        Patch(facecolor=COLORS["cs"], edgecolor="0.25", label="circular spline (fitted)"),
+        Patch(facecolor=COLORS["fs"], edgecolor=COLORS["fs_edge"], label="flexspline teeth"),
+        Line2D([], [], color="black", linestyle="--", linewidth=0.8, label="WG major axis"),
+    ]

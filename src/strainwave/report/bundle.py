@@ -27,16 +27,20 @@ Progress = Callable[[int, int, str], None]
 def profile_paths(index: int) -> dict[str, str]:
     """Relative paths of the profile files of section ``index``."""
     stem = f"profiles/section_{index:02d}"
-    return {"fitted_csv": f"{stem}_fitted.csv", "conjugate_csv": f"{stem}_conjugate.csv",
-            "dxf": f"{stem}.dxf"}
+    return {
+        "fitted_csv": f"{stem}_fitted.csv",
+        "conjugate_csv": f"{stem}_conjugate.csv",
+        "dxf": f"{stem}.dxf",
+    }
 
 
 def _middle(result: DesignResult) -> int:
     return (len(result.sections) + 1) // 2
 
 
-def write_bundle(result: DesignResult, out_dir: Path, *, input_text: str,
-                 progress: Progress | None = None) -> list[Path]:
+def write_bundle(
+    result: DesignResult, out_dir: Path, *, input_text: str, progress: Progress | None = None
+) -> list[Path]:
     """Write ``plots/``, ``tables/``, ``profiles/``, ``report.html`` and ``manifest.json``.
 
     Parameters
@@ -72,11 +76,18 @@ def write_bundle(result: DesignResult, out_dir: Path, *, input_text: str,
     written.append(tables.write_engaged_pairs(result, out_dir / "tables" / "engaged_pairs.csv"))
     try:
         import ezdxf  # noqa: F401
+
         have_dxf = True
     except ImportError as exc:
         have_dxf = False
-        extra_checks.append(Check("SW-DXF-001", "warning", "DXF files not written",
-                                  f"ezdxf is not installed ({exc}); install strainwave[plot]"))
+        extra_checks.append(
+            Check(
+                "SW-DXF-001",
+                "warning",
+                "DXF files not written",
+                f"ezdxf is not installed ({exc}); install strainwave[plot]",
+            )
+        )
     z2 = result.geometry.z2
     for s in result.sections:
         tick(f"profiles section {s.index}")
@@ -97,8 +108,14 @@ def write_bundle(result: DesignResult, out_dir: Path, *, input_text: str,
     try:
         from ..plot import FIGURES, save_figure
     except ImportError as exc:
-        extra_checks.append(Check("SW-PLOT-000", "warning", "figures not drawn",
-                                  f"matplotlib is not available ({exc}); install strainwave[plot]"))
+        extra_checks.append(
+            Check(
+                "SW-PLOT-000",
+                "warning",
+                "figures not drawn",
+                f"matplotlib is not available ({exc}); install strainwave[plot]",
+            )
+        )
     else:
         for spec in FIGURES:
             tick(f"figure {spec.stem}")
@@ -108,8 +125,14 @@ def write_bundle(result: DesignResult, out_dir: Path, *, input_text: str,
             except Exception as exc:  # noqa: BLE001 - any plotting failure must not stop us
                 last = traceback.extract_tb(exc.__traceback__)[-1]
                 msg = f"{type(exc).__name__}: {exc} ({Path(last.filename).name}:{last.lineno})"
-                extra_checks.append(Check(f"SW-PLOT-{spec.stem.upper()}", "warning",
-                                          f"figure '{spec.stem}' failed", msg))
+                extra_checks.append(
+                    Check(
+                        f"SW-PLOT-{spec.stem.upper()}",
+                        "warning",
+                        f"figure '{spec.stem}' failed",
+                        msg,
+                    )
+                )
                 figures.append(FigureEntry(spec.stem, spec.title, spec.caption, None, None, msg))
                 for suffix in (".svg", ".png"):  # no half-written figure in the bundle
                     (out_dir / "plots" / f"{spec.stem}{suffix}").unlink(missing_ok=True)
@@ -121,15 +144,25 @@ def write_bundle(result: DesignResult, out_dir: Path, *, input_text: str,
     try:
         tick("report")
         checks = design_checks(result) + extra_checks
-        files = sorted({p.relative_to(out_dir).as_posix() for p in out_dir.rglob("*")
-                        if p.is_file()} | {"report.html", "manifest.json"})
-        text = render_report(result, checks=checks, figures=figures, files=files,
-                             input_text=input_text, version=strainwave_version(), base=out_dir)
+        files = sorted(
+            {p.relative_to(out_dir).as_posix() for p in out_dir.rglob("*") if p.is_file()}
+            | {"report.html", "manifest.json"}
+        )
+        text = render_report(
+            result,
+            checks=checks,
+            figures=figures,
+            files=files,
+            input_text=input_text,
+            version=strainwave_version(),
+            base=out_dir,
+        )
         report = out_dir / "report.html"
         report.write_text(text, encoding="utf-8")
         written.append(report)
     finally:
         tick("manifest")
-        written.append(write_manifest(out_dir, input_text=input_text,
-                                      input_name=result.params.name))
+        written.append(
+            write_manifest(out_dir, input_text=input_text, input_name=result.params.name)
+        )
     return written

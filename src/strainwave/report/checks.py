@@ -73,8 +73,14 @@ def _clearances(r: DesignResult) -> list[Check]:
         vals = [(s.radial_clearance[key], s.index) for s in r.sections]
         v, k = min(vals)
         status = "pass" if v > 0 else "error"
-        out.append(Check(code, status, f"radial clearance: {title}",
-                         f"smallest {v:.4f} mm in section {k} (must be > 0)"))
+        out.append(
+            Check(
+                code,
+                status,
+                f"radial clearance: {title}",
+                f"smallest {v:.4f} mm in section {k} (must be > 0)",
+            )
+        )
     return out
 
 
@@ -82,32 +88,69 @@ def _backlash(r: DesignResult) -> list[Check]:
     thr = r.params.analysis.backlash_threshold
     out = []
     no_conj = [s.index for s in r.sections if any(v is None for v in s.conjugate_interval.values())]
-    out.append(Check("SW-CI-001", "error" if no_conj else "pass", "conjugate contact",
-                     f"no conjugate contact inside the CS tip/root band in sections {no_conj}"
-                     if no_conj else "every section has conjugate contact on both flanks"))
-    worst = min((s.flanks[side].min_backlash, s.index, side, s.flanks[side].min_backlash_phi)
-                for s in r.sections for side in (1, -1))
+    out.append(
+        Check(
+            "SW-CI-001",
+            "error" if no_conj else "pass",
+            "conjugate contact",
+            f"no conjugate contact inside the CS tip/root band in sections {no_conj}"
+            if no_conj
+            else "every section has conjugate contact on both flanks",
+        )
+    )
+    worst = min(
+        (s.flanks[side].min_backlash, s.index, side, s.flanks[side].min_backlash_phi)
+        for s in r.sections
+        for side in (1, -1)
+    )
     jmin, k, side, phi = worst
     ok = jmin >= -thr
-    out.append(Check("SW-BL-001", "pass" if ok else "error", "spatial minimum backlash",
-                     f"min j = {_um(jmin)} (section {k}, {'right' if side > 0 else 'left'} flank, "
-                     f"φ = {math.degrees(phi):.2f}°); limit −{_um(thr)}"))
-    bad = [(s.index, side, s.flanks[side].interference_intervals) for s in r.sections
-           for side in (1, -1) if s.flanks[side].interference_intervals]
+    out.append(
+        Check(
+            "SW-BL-001",
+            "pass" if ok else "error",
+            "spatial minimum backlash",
+            f"min j = {_um(jmin)} (section {k}, {'right' if side > 0 else 'left'} flank, "
+            f"φ = {math.degrees(phi):.2f}°); limit −{_um(thr)}",
+        )
+    )
+    bad = [
+        (s.index, side, s.flanks[side].interference_intervals)
+        for s in r.sections
+        for side in (1, -1)
+        if s.flanks[side].interference_intervals
+    ]
     if bad:
         where = "; ".join(f"S{k} {'R' if sd > 0 else 'L'} {_deg_iv(ivs)}" for k, sd, ivs in bad)
-        out.append(Check("SW-BL-002", "error", "spatial interference",
-                         f"j < −{_um(thr)} at {where}"))
+        out.append(
+            Check("SW-BL-002", "error", "spatial interference", f"j < −{_um(thr)} at {where}")
+        )
     else:
-        out.append(Check("SW-BL-002", "pass", "spatial interference",
-                         "no interference interval in any section"))
-    dry = [s.index for s in r.sections if not (s.flanks[1].mesh_intervals
-                                               or s.flanks[-1].mesh_intervals)]
-    out.append(Check("SW-BL-003", "error" if dry else "pass", "spatial meshing in every section",
-                     f"sections without a meshing interval: {dry}" if dry else
-                     "every section meshes; meshing zone "
-                     f"{math.degrees(r.meshing_zone['spatial']):.2f}° of φ (right flank, union "
-                     "over sections)"))
+        out.append(
+            Check(
+                "SW-BL-002",
+                "pass",
+                "spatial interference",
+                "no interference interval in any section",
+            )
+        )
+    dry = [
+        s.index
+        for s in r.sections
+        if not (s.flanks[1].mesh_intervals or s.flanks[-1].mesh_intervals)
+    ]
+    out.append(
+        Check(
+            "SW-BL-003",
+            "error" if dry else "pass",
+            "spatial meshing in every section",
+            f"sections without a meshing interval: {dry}"
+            if dry
+            else "every section meshes; meshing zone "
+            f"{math.degrees(r.meshing_zone['spatial']):.2f}° of φ (right flank, union "
+            "over sections)",
+        )
+    )
     return out
 
 
@@ -115,23 +158,47 @@ def _planar(r: DesignResult) -> list[Check]:
     out = []
     pl = [(s.planar_flanks[side].min_backlash, s.index) for s in r.sections for side in (1, -1)]
     jmin, k = min(pl)
-    secs = sorted({s.index for s in r.sections for side in (1, -1)
-                   if s.planar_flanks[side].interference_intervals})
+    secs = sorted(
+        {
+            s.index
+            for s in r.sections
+            for side in (1, -1)
+            if s.planar_flanks[side].interference_intervals
+        }
+    )
     if secs:
-        out.append(Check("SW-PL-001", "warning", "planar design interferes",
-                         f"one CS profile (section {r.planar.reference_section}) along the whole "
-                         f"face interferes in sections {secs}, down to {_um(jmin)} (S{k}); the "
-                         "spatial profile avoids this"))
+        out.append(
+            Check(
+                "SW-PL-001",
+                "warning",
+                "planar design interferes",
+                f"one CS profile (section {r.planar.reference_section}) along the whole "
+                f"face interferes in sections {secs}, down to {_um(jmin)} (S{k}); the "
+                "spatial profile avoids this",
+            )
+        )
     else:
-        out.append(Check("SW-PL-001", "pass", "planar design interferes",
-                         f"no interference of the planar design (min j = {_um(jmin)})"))
+        out.append(
+            Check(
+                "SW-PL-001",
+                "pass",
+                "planar design interferes",
+                f"no interference of the planar design (min j = {_um(jmin)})",
+            )
+        )
     zs, zp = r.meshing_zone["spatial"], r.meshing_zone["planar"]
     status = "pass" if zs >= zp - 1e-12 else "warning"
-    out.append(Check("SW-PL-002", status, "meshing zone, spatial against planar",
-                     f"spatial {math.degrees(zs):.2f}° against planar {math.degrees(zp):.2f}° of φ"
-                     f" (right flank); engaged pairs spatial {r.engaged_pairs_spatial['min']}–"
-                     f"{r.engaged_pairs_spatial['max']}, planar {r.engaged_pairs_planar['min']}–"
-                     f"{r.engaged_pairs_planar['max']}"))
+    out.append(
+        Check(
+            "SW-PL-002",
+            status,
+            "meshing zone, spatial against planar",
+            f"spatial {math.degrees(zs):.2f}° against planar {math.degrees(zp):.2f}° of φ"
+            f" (right flank); engaged pairs spatial {r.engaged_pairs_spatial['min']}–"
+            f"{r.engaged_pairs_spatial['max']}, planar {r.engaged_pairs_planar['min']}–"
+            f"{r.engaged_pairs_planar['max']}",
+        )
+    )
     return out
 
 
@@ -143,28 +210,52 @@ def _theta2(r: DesignResult) -> list[Check]:
         if not (np.all(d >= 0) or np.all(d <= 0)):
             bad.append(name)
     th = [math.degrees(s.profile.theta2_right) for s in r.sections]
-    return [Check("SW-TH-001", "warning" if bad else "pass", "θ2 monotonic along the axis",
-                  f"θ2 is not monotonic on the {' and '.join(bad)} flank" if bad else
-                  f"θ2 runs monotonically from {th[0]:.5f}° (S1) to {th[-1]:.5f}° "
-                  f"(S{len(th)})")]
+    return [
+        Check(
+            "SW-TH-001",
+            "warning" if bad else "pass",
+            "θ2 monotonic along the axis",
+            f"θ2 is not monotonic on the {' and '.join(bad)} flank"
+            if bad
+            else f"θ2 runs monotonically from {th[0]:.5f}° (S1) to {th[-1]:.5f}° (S{len(th)})",
+        )
+    ]
 
 
 def _fit(r: DesignResult) -> list[Check]:
     v, k = max((s.fit_max_deviation, s.index) for s in r.sections)
     status = "pass" if v <= FIT_DEVIATION_WARNING else "warning"
-    return [Check("SW-FT-001", status, "involute fit deviation",
-                  f"largest deviation of the conjugate from the fitted involute {_um(v)} "
-                  f"(section {k}); warning above {_um(FIT_DEVIATION_WARNING)}")]
+    return [
+        Check(
+            "SW-FT-001",
+            status,
+            "involute fit deviation",
+            f"largest deviation of the conjugate from the fitted involute {_um(v)} "
+            f"(section {k}); warning above {_um(FIT_DEVIATION_WARNING)}",
+        )
+    ]
 
 
 def _pairs(r: DesignResult) -> list[Check]:
     lo = r.engaged_pairs_spatial["min"]
-    return [Check("SW-EP-001", "pass" if lo >= 1 else "error", "engaged tooth pairs",
-                  f"spatial design: {lo}–{r.engaged_pairs_spatial['max']} pairs engaged "
-                  f"(mean {r.engaged_pairs_spatial['mean']:.1f}) over one FS pitch of WG motion")]
+    return [
+        Check(
+            "SW-EP-001",
+            "pass" if lo >= 1 else "error",
+            "engaged tooth pairs",
+            f"spatial design: {lo}–{r.engaged_pairs_spatial['max']} pairs engaged "
+            f"(mean {r.engaged_pairs_spatial['mean']:.1f}) over one FS pitch of WG motion",
+        )
+    ]
 
 
 def design_checks(result: DesignResult) -> list[Check]:
     """Every check derived from the result, in a fixed order."""
-    return (_clearances(result) + _backlash(result) + _planar(result) + _theta2(result)
-            + _fit(result) + _pairs(result))
+    return (
+        _clearances(result)
+        + _backlash(result)
+        + _planar(result)
+        + _theta2(result)
+        + _fit(result)
+        + _pairs(result)
+    )

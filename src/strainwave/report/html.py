@@ -82,11 +82,19 @@ def _e(x: object) -> str:
     return html.escape(str(x), quote=True)
 
 
-def _table(header: Sequence[str], rows: Sequence[Sequence[object]], *, table_id: str = "",
-           left: int = 1, raw: bool = False) -> str:
+def _table(
+    header: Sequence[str],
+    rows: Sequence[Sequence[object]],
+    *,
+    table_id: str = "",
+    left: int = 1,
+    raw: bool = False,
+) -> str:
     tid = f' id="{table_id}"' if table_id else ""
-    h = "".join(f'<th class="l">{_e(c)}</th>' if i < left else f"<th>{_e(c)}</th>"
-                for i, c in enumerate(header))
+    h = "".join(
+        f'<th class="l">{_e(c)}</th>' if i < left else f"<th>{_e(c)}</th>"
+        for i, c in enumerate(header)
+    )
     body = []
     for r in rows:
         cells = []
@@ -94,8 +102,11 @@ def _table(header: Sequence[str], rows: Sequence[Sequence[object]], *, table_id:
             text = str(c) if raw else _e(c)
             cells.append(f'<td class="l">{text}</td>' if i < left else f"<td>{text}</td>")
         body.append("<tr>" + "".join(cells) + "</tr>")
-    return (f'<div class="scroll"><table{tid}><thead><tr>{h}</tr></thead><tbody>'
-            + "".join(body) + "</tbody></table></div>")
+    return (
+        f'<div class="scroll"><table{tid}><thead><tr>{h}</tr></thead><tbody>'
+        + "".join(body)
+        + "</tbody></table></div>"
+    )
 
 
 MM_FIELDS = ("radius", "module", "length", "width", "thickness", "positions", "w0")
@@ -132,19 +143,28 @@ def _geometry_rows(result: DesignResult) -> list[list[str]]:
     return [
         ["tooth count z", str(g.z1), str(g.z2)],
         ["module m (mm)", f"{g.module:g}", f"{g.module:g}"],
-        ["pressure angle α0 (deg)", f"{math.degrees(g.pressure_angle):.4g}",
-         f"{math.degrees(g.pressure_angle):.4g}"],
-        ["profile shift x", f"{g.x1:.4f}",
-         f"{min(s.x2 for s in result.sections):.4f} – {max(s.x2 for s in result.sections):.4f}"],
+        [
+            "pressure angle α0 (deg)",
+            f"{math.degrees(g.pressure_angle):.4g}",
+            f"{math.degrees(g.pressure_angle):.4g}",
+        ],
+        [
+            "profile shift x",
+            f"{g.x1:.4f}",
+            f"{min(s.x2 for s in result.sections):.4f} – {max(s.x2 for s in result.sections):.4f}",
+        ],
         ["pitch radius r (mm)", f"{g.r1:.4f}", f"{g.r2:.4f}"],
         ["base radius rb (mm)", f"{g.rb1:.4f}", f"{g.rb2:.4f}"],
         ["tip radius ra (mm)", f"{g.ra1:.4f}", f"{ref.profile.tip_radius:.4f} (S{ref.index})"],
         ["root radius rf (mm)", f"{g.rf1:.4f}", f"{ref.profile.root_radius:.4f} (S{ref.index})"],
         ["neutral radius r_m (mm)", f"{g.neutral_radius:.4f}", "–"],
         ["active flank from radius (mm)", f"{g.form_radius:.4f}", "–"],
-        ["tooth thickness s1 / space width e2 on the pitch circle (mm)", f"{g.s1:.5f}",
-         f"{min(s.space_width for s in result.sections):.5f} – "
-         f"{max(s.space_width for s in result.sections):.5f}"],
+        [
+            "tooth thickness s1 / space width e2 on the pitch circle (mm)",
+            f"{g.s1:.5f}",
+            f"{min(s.space_width for s in result.sections):.5f} – "
+            f"{max(s.space_width for s in result.sections):.5f}",
+        ],
         ["wave count", str(g.wave_count), "–"],
         ["gear ratio WG → FS (CS fixed)", f"{-g.z1 / (g.z2 - g.z1):g}", "–"],
         ["major-axis displacement w0 (mm)", f"{min(w0):.4f} – {max(w0):.4f}", "–"],
@@ -152,17 +172,26 @@ def _geometry_rows(result: DesignResult) -> list[list[str]]:
 
 
 def _sections_html(result: DesignResult) -> str:
-    keep = {"section": "S", "axial_position_mm": "l (mm)", "w0_mm": "w0 (mm)",
-            "theta2_right_deg": "θ2 R (deg)", "theta2_left_deg": "θ2 L (deg)",
-            "space_width_mm": "e2 (mm)", "x2": "x2", "tip_radius_mm": "ra2 (mm)",
-            "root_radius_mm": "rf2 (mm)", "fit_max_deviation_right_um": "fit dev. max (μm)",
-            "min_backlash_spatial_right_um": "j min spatial (μm)",
-            "min_backlash_planar_right_um": "j min planar (μm)",
-            "mesh_start_spatial_right_deg": "mesh from (deg)",
-            "mesh_end_spatial_right_deg": "mesh to (deg)",
-            "clearance_tip_to_root_major_mm": "c tip→root (mm)",
-            "clearance_tip_to_tip_minor_mm": "c tip↔tip minor (mm)",
-            "engaged_pairs_min": "pairs min", "engaged_pairs_max": "pairs max"}
+    keep = {
+        "section": "S",
+        "axial_position_mm": "l (mm)",
+        "w0_mm": "w0 (mm)",
+        "theta2_right_deg": "θ2 R (deg)",
+        "theta2_left_deg": "θ2 L (deg)",
+        "space_width_mm": "e2 (mm)",
+        "x2": "x2",
+        "tip_radius_mm": "ra2 (mm)",
+        "root_radius_mm": "rf2 (mm)",
+        "fit_max_deviation_right_um": "fit dev. max (μm)",
+        "min_backlash_spatial_right_um": "j min spatial (μm)",
+        "min_backlash_planar_right_um": "j min planar (μm)",
+        "mesh_start_spatial_right_deg": "mesh from (deg)",
+        "mesh_end_spatial_right_deg": "mesh to (deg)",
+        "clearance_tip_to_root_major_mm": "c tip→root (mm)",
+        "clearance_tip_to_tip_minor_mm": "c tip↔tip minor (mm)",
+        "engaged_pairs_min": "pairs min",
+        "engaged_pairs_max": "pairs max",
+    }
     idx = [SECTION_COLUMNS.index(k) for k in keep]
     rows = [[r[i] for i in idx] for r in section_rows(result)]
     return _table(list(keep.values()), rows, table_id="sections-table")
@@ -171,32 +200,61 @@ def _sections_html(result: DesignResult) -> str:
 def _comparison_html(result: DesignResult) -> str:
     rows = []
     for s in result.sections:
+
         def span(fl):  # noqa: ANN001, ANN202
             return sum(b - a for a, b in fl[1].mesh_intervals)
+
         bad_p = s.planar_flanks[1].interference_intervals
-        rows.append([f"S{s.index}", f"{s.axial_position:.2f}",
-                     f"{s.flanks[1].min_backlash * 1e3:.2f}",
-                     f"{s.planar_flanks[1].min_backlash * 1e3:.2f}",
-                     f"{math.degrees(span(s.flanks)):.2f}",
-                     f"{math.degrees(span(s.planar_flanks)):.2f}",
-                     f"{math.degrees(sum(b - a for a, b in bad_p)):.2f}"])
+        rows.append(
+            [
+                f"S{s.index}",
+                f"{s.axial_position:.2f}",
+                f"{s.flanks[1].min_backlash * 1e3:.2f}",
+                f"{s.planar_flanks[1].min_backlash * 1e3:.2f}",
+                f"{math.degrees(span(s.flanks)):.2f}",
+                f"{math.degrees(span(s.planar_flanks)):.2f}",
+                f"{math.degrees(sum(b - a for a, b in bad_p)):.2f}",
+            ]
+        )
     zs, zp = result.meshing_zone["spatial"], result.meshing_zone["planar"]
     es, ep = result.engaged_pairs_spatial, result.engaged_pairs_planar
-    summary = _table(["quantity", "spatial", "planar"], [
-        ["meshing zone, right flank, union over sections (deg of φ)",
-         f"{math.degrees(zs):.2f}", f"{math.degrees(zp):.2f}"],
-        ["meshing zone, left flank (deg of φ)",
-         f"{math.degrees(result.meshing_zone_left['spatial']):.2f}",
-         f"{math.degrees(result.meshing_zone_left['planar']):.2f}"],
-        ["engaged tooth pairs min / mean / max", f"{es['min']} / {es['mean']:.1f} / {es['max']}",
-         f"{ep['min']} / {ep['mean']:.1f} / {ep['max']}"],
-    ])
-    per = _table(["section", "l (mm)", "j min spatial (μm)", "j min planar (μm)",
-                  "meshing spatial (deg)", "meshing planar (deg)", "interference planar (deg)"],
-                 rows)
-    return (summary + f"<p>The planar design uses the profile of section "
-            f"{result.planar.reference_section} (x2 = {result.planar.x2:.4f}) over the whole face "
-            "width. Right flank per section:</p>" + per)
+    summary = _table(
+        ["quantity", "spatial", "planar"],
+        [
+            [
+                "meshing zone, right flank, union over sections (deg of φ)",
+                f"{math.degrees(zs):.2f}",
+                f"{math.degrees(zp):.2f}",
+            ],
+            [
+                "meshing zone, left flank (deg of φ)",
+                f"{math.degrees(result.meshing_zone_left['spatial']):.2f}",
+                f"{math.degrees(result.meshing_zone_left['planar']):.2f}",
+            ],
+            [
+                "engaged tooth pairs min / mean / max",
+                f"{es['min']} / {es['mean']:.1f} / {es['max']}",
+                f"{ep['min']} / {ep['mean']:.1f} / {ep['max']}",
+            ],
+        ],
+    )
+    per = _table(
+        [
+            "section",
+            "l (mm)",
+            "j min spatial (μm)",
+            "j min planar (μm)",
+            "meshing spatial (deg)",
+            "meshing planar (deg)",
+            "interference planar (deg)",
+        ],
+        rows,
+    )
+    return (
+        summary + f"<p>The planar design uses the profile of section "
+        f"{result.planar.reference_section} (x2 = {result.planar.x2:.4f}) over the whole face "
+        "width. Right flank per section:</p>" + per
+    )
 
 
 def _assumptions(result: DesignResult) -> str:
@@ -220,32 +278,55 @@ def _assumptions(result: DesignResult) -> str:
         "arcs (DXF bulges); coordinates in mm in the CS frame, +y on the axis of space 0.",
     ]
     notes = [f"{_e(n)}" for n in p.notes] or ["No input value was inferred (p.notes is empty)."]
-    return ("<h3>Inferred values</h3><ul>" + "".join(f"<li>{n}</li>" for n in notes)
-            + "</ul><h3>Models</h3><ul>" + "".join(f"<li>{i}</li>" for i in items) + "</ul>")
+    return (
+        "<h3>Inferred values</h3><ul>"
+        + "".join(f"<li>{n}</li>" for n in notes)
+        + "</ul><h3>Models</h3><ul>"
+        + "".join(f"<li>{i}</li>" for i in items)
+        + "</ul>"
+    )
 
 
 def _figure_html(f: FigureEntry, base: Path) -> str:
     if f.png is None:
-        return (f'<figure id="fig-{_e(f.stem)}"><h3>{_e(f.title)}</h3><p class="status warning">'
-                f"figure not available: {_e(f.error or 'not drawn')}</p></figure>")
+        return (
+            f'<figure id="fig-{_e(f.stem)}"><h3>{_e(f.title)}</h3><p class="status warning">'
+            f"figure not available: {_e(f.error or 'not drawn')}</p></figure>"
+        )
     data = base64.b64encode(f.png.read_bytes()).decode("ascii")
     link = ""
     if f.svg is not None:
         rel = f.svg.relative_to(base).as_posix()
         link = f' <a href="{_e(rel)}">SVG</a>'
-    return (f'<figure id="fig-{_e(f.stem)}"><h3>{_e(f.title)}</h3>'
-            f'<img class="figure" data-stem="{_e(f.stem)}" alt="{_e(f.title)}" '
-            f'src="data:image/png;base64,{data}">'
-            f"<figcaption>{_e(f.caption)}{link}</figcaption></figure>")
+    return (
+        f'<figure id="fig-{_e(f.stem)}"><h3>{_e(f.title)}</h3>'
+        f'<img class="figure" data-stem="{_e(f.stem)}" alt="{_e(f.title)}" '
+        f'src="data:image/png;base64,{data}">'
+        f"<figcaption>{_e(f.caption)}{link}</figcaption></figure>"
+    )
 
 
-def render_report(result: DesignResult, *, checks: Sequence[Check], figures: Sequence[FigureEntry],
-                  files: Sequence[str], input_text: str, version: str, base: Path) -> str:
+def render_report(
+    result: DesignResult,
+    *,
+    checks: Sequence[Check],
+    figures: Sequence[FigureEntry],
+    files: Sequence[str],
+    input_text: str,
+    version: str,
+    base: Path,
+) -> str:
     """The report as one HTML string (``base``: the results directory, for relative links)."""
     counts = {s: sum(c.status == s for c in checks) for s in ("pass", "warning", "error")}
-    check_rows = [[f"<code>{_e(c.code)}</code>",
-                   f'<span class="status {c.status}">{c.status}</span>', _e(c.title),
-                   _e(c.message)] for c in checks]
+    check_rows = [
+        [
+            f"<code>{_e(c.code)}</code>",
+            f'<span class="status {c.status}">{c.status}</span>',
+            _e(c.title),
+            _e(c.message),
+        ]
+        for c in checks
+    ]
     name = result.params.name
     parts = [
         "<!DOCTYPE html>",
@@ -257,8 +338,9 @@ def render_report(result: DesignResult, *, checks: Sequence[Check], figures: Seq
         f"<p>strainwave {_e(version)} · z1 = {result.geometry.z1}, z2 = {result.geometry.z2}, "
         f"m = {result.geometry.module:g} mm, {len(result.sections)} sections over "
         f"b = {result.params.cup.face_width:g} mm</p>",
-        '<p class="summary">' + "".join(
-            f'<span class="status {s}">{counts[s]} {s}</span>' for s in counts) + "</p>",
+        '<p class="summary">'
+        + "".join(f'<span class="status {s}">{counts[s]} {s}</span>' for s in counts)
+        + "</p>",
         '<p id="render-check" data-status="pending">(figure check runs when the page loads)</p>',
         '<nav><a href="#checks">Checks</a><a href="#inputs">Inputs</a>'
         '<a href="#geometry">Geometry</a><a href="#sections">Sections</a>'
