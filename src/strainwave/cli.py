@@ -136,13 +136,7 @@ def cmd_design(args: argparse.Namespace) -> int:
     def work(tmp: Path) -> None:
         (tmp / "results.json").write_text(dumps_result(result), encoding="utf-8")
         (tmp / "input.toml").write_text(text, encoding="utf-8")
-        if not args.no_bundle:
-            try:
-                from .report.bundle import write_bundle  # optional extra
-            except ImportError as exc:
-                notes.append(f"bundle skipped ({exc}); install strainwave[plot]")
-            else:
-                write_bundle(result, tmp, input_text=text, progress=_Progress("bundle"))
+        # the solids first, so that the bundle's manifest (written last) lists them too
         if args.cad:
             from .cad_entry import run_cad_checked
 
@@ -154,6 +148,14 @@ def cmd_design(args: argparse.Namespace) -> int:
                 wg_angle_deg=args.wg_angle,
                 progress=_Progress("cad"),
             )
+
+        if not args.no_bundle:
+            try:
+                from .report.bundle import write_bundle  # optional extra
+            except ImportError as exc:
+                notes.append(f"bundle skipped ({exc}); install strainwave[plot]")
+            else:
+                write_bundle(result, tmp, input_text=text, progress=_Progress("bundle"))
 
     _with_tmp(Path(args.out), work)
     print(_table(result))

@@ -25,7 +25,7 @@ from .analysis.backlash import (
     intervals_where,
 )
 from .analysis.conjugate_profile import ConjugateProfile, swept_flank
-from .conjugate.envelope import EnvelopeResult, solve_envelope
+from .conjugate.envelope import EnvelopeResult, solve_envelopes
 from .conventions import FloatArray
 from .errors import DesignError
 from .fitting.involute_fit import FlankFit, fit_involute_flank
@@ -497,20 +497,20 @@ def design(
         curves.append(curve)
         env: dict[int, EnvelopeResult] = {}
         fits: dict[int, FlankFit] = {}
-        for side, fl in active.items():
-            try:
-                e = solve_envelope(
-                    curve,
-                    fl,
-                    t_active,
-                    geom.z1,
-                    geom.z2,
-                    binding_base_radius=geom.rb2,
-                    waves=waves,
-                    tolerances=tolerances,
-                )
-            except DesignError as exc:
-                raise DesignError(f"section {k + 1} (w0 = {w0:.4f} mm): {exc}") from None
+        try:
+            envs = solve_envelopes(
+                curve,
+                [active[1], active[-1]],
+                t_active,
+                geom.z1,
+                geom.z2,
+                binding_base_radius=geom.rb2,
+                waves=waves,
+                tolerances=tolerances,
+            )
+        except DesignError as exc:
+            raise DesignError(f"section {k + 1} (w0 = {w0:.4f} mm): {exc}") from None
+        for side, e in zip((1, -1), envs, strict=True):
             env[side] = e
             if geom.is_involute:
                 fits[side] = fit_involute_flank(

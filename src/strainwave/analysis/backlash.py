@@ -129,8 +129,17 @@ def backlash_curves(
     centre = phi_h[idx] + frame.polar_angle[idx]
     space = np.round(centre * z2 / (2 * math.pi))
     zeta = (zeta - (2 * math.pi / z2) * space[:, None]) * side
+    inv_r: dict[float, FloatArray] = {}  # involute function of every radius, per base circle
     for k, prof in enumerate(profiles):
-        delta = (prof.half_angle(r, side) - zeta) * prof.normal_factor(r, side)  # (k, m) mm
+        if isinstance(prof, CircularSplineProfile):
+            rb = prof.base_radius
+            if rb not in inv_r:
+                tt = np.sqrt(np.maximum((r / rb) ** 2 - 1.0, 0.0))
+                inv_r[rb] = tt - np.arctan(tt)
+            eta0 = prof.theta2(side) + float(inv(prof.pressure_angle))
+            delta = (eta0 - inv_r[rb] - zeta) * rb  # (k, m) mm
+        else:
+            delta = (prof.half_angle(r, side) - zeta) * prof.normal_factor(r, side)
         inside = (r >= prof.tip_radius) & (r <= prof.root_radius)
         vals = np.where(inside, delta, np.inf)
         best = _refined_min(vals, t)

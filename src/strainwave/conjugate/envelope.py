@@ -13,6 +13,7 @@ inside the region swept by the FS tooth (checked against a brute-force sweep in 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -25,7 +26,7 @@ from ..kinematics.motion import meshing_function, tooth_to_cs_pairwise
 from ..kinematics.neutral_curve import NeutralCurve
 from ..tolerances import DEFAULT_TOLERANCES, Tolerances
 
-__all__ = ["Flank", "EnvelopeResult", "solve_envelope"]
+__all__ = ["Flank", "EnvelopeResult", "solve_envelope", "solve_envelopes"]
 
 
 class Flank(Protocol):
@@ -101,22 +102,53 @@ def solve_envelope(
         If no flank parameter has a root: the FS tooth never touches an envelope (e.g. too small
         a deformation for conjugate contact).
     """
+    return solve_envelopes(
+        curve,
+        [flank],
+        t,
+        z1,
+        z2,
+        binding_base_radius=binding_base_radius,
+        waves=waves,
+        tolerances=tolerances,
+    )[0]
+
+
+def solve_envelopes(
+    curve: NeutralCurve,
+    flanks: Sequence[Flank],
+    t: FloatArray,
+    z1: int,
+    z2: int,
+    *,
+    binding_base_radius: float,
+    waves: int = 2,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+) -> list[EnvelopeResult]:
+    """:func:`solve_envelope` for several flanks at once (one vectorised root-finder call)."""
     t = np.asarray(t, dtype=float)
     k = z1 / z2
     half = math.pi / waves
     n_grid = max(int(math.ceil(2 * half / tolerances.bracket_step)), 8)
     grid = np.linspace(-half, half, n_grid + 1)
-    p, p_t = flank.points(t), flank.tangents(t)
-    f = meshing_function(curve.frame(grid), k, p, p_t)  # (m, n)
-    sign = np.sign(f)
-    i_t, j = np.nonzero(sign[:, :-1] * sign[:, 1:] < 0)
-    if i_t.size == 0:
-        raise DesignError(
-            "no conjugate contact: the equation of meshing has no root over the "
-            "half-wave; increase the deformation (wave_generator."
-            "deformation_coefficient) or check the tooth data"
-        )
-    pt, ptt = p[i_t], p_t[i_t]
+    frame = curve.frame(grid)
+    parts = []
+    for n, flank in enumerate(flanks):
+        p, p_t = flank.points(t), flank.tangents(t)
+        sign = np.sign(meshing_function(frame, k, p, p_t))  # (m, n)
+        i_t, j = np.nonzero(sign[:, :-1] * sign[:, 1:] < 0)
+        if i_t.size == 0:
+            raise DesignError(
+                "no conjugate contact: the equation of meshing has no root over the "
+                "half-wave; increase the deformation (wave_generator."
+                "deformation_coefficient) or check the tooth data"
+            )
+        parts.append((np.full(i_t.size, n), i_t, j, p[i_t], p_t[i_t]))
+    which = np.concatenate([q[0] for q in parts])
+    i_t = np.concatenate([q[1] for q in parts])
+    j = np.concatenate([q[2] for q in parts])
+    pt = np.concatenate([q[3] for q in parts])
+    ptt = np.concatenate([q[4] for q in parts])
 
     def func(
         x: FloatArray, px: FloatArray, py: FloatArray, ax: FloatArray, ay: FloatArray
@@ -133,29 +165,37 @@ def solve_envelope(
         args=(pt[:, 0], pt[:, 1], ptt[:, 0], ptt[:, 1]),
         tolerances={"xatol": tolerances.meshing_root_xtol, "xrtol": 4 * np.finfo(float).eps},
     )
-    roots = np.asarray(res.x, dtype=float)
-    ok = np.asarray(res.success, dtype=bool)
-    fr = curve.frame(roots)
-    x = tooth_to_cs_pairwise(fr, -k * roots, pt)
-    r = np.hypot(x[:, 0], x[:, 1])
-    zeta = np.arctan2(x[:, 0], x[:, 1]) * flank.side
-    rb = binding_base_radius
-    tt = np.sqrt(np.maximum((r / rb) ** 2 - 1.0, 0.0))
-    score = np.where(ok & (r > rb), zeta + (tt - np.arctan(tt)), -np.inf)
-    # pick, per flank parameter, the root with the highest score (the binding one)
-    order = np.lexsort((-score, i_t))
-    first = np.ones(order.size, dtype=bool)
-    first[1:] = i_t[order][1:] != i_t[order][:-1]
-    pick = order[first]
-    pick = pick[np.isfinite(score[pick])]
-    fval = np.abs(np.asarray(res.f_x, dtype=float)[pick])
-    return EnvelopeResult(
-        t=t[i_t[pick]],
-        phi=roots[pick],
-        points=x[pick],
-        residual=float(fval.max(initial=0.0)),
-        iterations=int(np.max(res.nit)),
-        all_roots=np.stack([t[i_t], roots], axis=-1),
-        success=bool(np.all(ok[pick])),
-        message="converged" if np.all(ok[pick]) else "root finder did not converge everywhere",
-    )
+    roots_all = np.asarray(res.x, dtype=float)
+    ok_all = np.asarray(res.success, dtype=bool)
+    f_all = np.abs(np.asarray(res.f_x, dtype=float))
+    nit = int(np.max(res.nit))
+    x_all = tooth_to_cs_pairwise(curve.frame(roots_all), -k * roots_all, pt)
+    out = []
+    for n, flank in enumerate(flanks):
+        sel = which == n
+        roots, ok, x, it = roots_all[sel], ok_all[sel], x_all[sel], i_t[sel]
+        r = np.hypot(x[:, 0], x[:, 1])
+        zeta = np.arctan2(x[:, 0], x[:, 1]) * flank.side
+        rb = binding_base_radius
+        tt = np.sqrt(np.maximum((r / rb) ** 2 - 1.0, 0.0))
+        score = np.where(ok & (r > rb), zeta + (tt - np.arctan(tt)), -np.inf)
+        # pick, per flank parameter, the root with the highest score (the binding one)
+        order = np.lexsort((-score, it))
+        first = np.ones(order.size, dtype=bool)
+        first[1:] = it[order][1:] != it[order][:-1]
+        pick = order[first]
+        pick = pick[np.isfinite(score[pick])]
+        good = bool(np.all(ok[pick]))
+        out.append(
+            EnvelopeResult(
+                t=t[it[pick]],
+                phi=roots[pick],
+                points=x[pick],
+                residual=float(f_all[sel][pick].max(initial=0.0)),
+                iterations=nit,
+                all_roots=np.stack([t[it], roots], axis=-1),
+                success=good,
+                message="converged" if good else "root finder did not converge everywhere",
+            )
+        )
+    return out
