@@ -229,9 +229,13 @@ def _fit(r: DesignResult) -> list[Check]:
         Check(
             "SW-FT-001",
             status,
-            "involute fit deviation",
-            f"largest deviation of the conjugate from the fitted involute {_um(v)} "
-            f"(section {k}); warning above {_um(FIT_DEVIATION_WARNING)}",
+            "involute fit deviation" if r.geometry.is_involute else "conjugate CS flank deviation",
+            (
+                f"largest deviation of the conjugate from the fitted involute {_um(v)} "
+                if r.geometry.is_involute
+                else f"largest deviation of the envelope from the CS flank curve {_um(v)} "
+            )
+            + f"(section {k}); warning above {_um(FIT_DEVIATION_WARNING)}",
         )
     ]
 
