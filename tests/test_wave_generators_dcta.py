@@ -266,3 +266,31 @@ def test_too_small_dcta_deformation():
 def test_first_order_curve_unchanged_by_refactor():
     c = FirstOrderCurve(Cos2Shape(), 0.5, 50.375)
     assert float(c.frame(np.array([0.0])).radius[0]) == pytest.approx(50.875)
+
+
+def test_each_generator_reports_displacement_inextensibility_and_mu():
+    from strainwave.io.results import result_to_dict
+
+    out = {}
+    for name in (
+        "seed-L80",
+        "seed-L80-four-roller",
+        "seed-L80-elliptical-cam",
+        "seed-L80-two-disc",
+        "seed-L80-measured",
+    ):
+        nc = result_to_dict(design(load_preset(name)))["sections"][4]["neutral_curve"]
+        assert nc["max_displacement_mm"] == pytest.approx(0.5, abs=1e-6), name
+        assert len(nc["mu_deg"]) == 37 and nc["mu_deg"][18] == [0.0, 0.0], name
+        out[name] = nc
+    # cos 2phi, first order: mu = -atan(w' / (r_m + w)), closed form on a fine grid (its peak
+    # lies just past 45 deg, near atan(2 w0 / r_m) = 1.13724 deg)
+    ph = np.linspace(0, math.pi / 2, 200001)
+    ref = np.max(np.arctan(2 * 0.5 * np.sin(2 * ph) / (50.375 + 0.5 * np.cos(2 * ph))))
+    assert out["seed-L80"]["mu_max_deg"] == pytest.approx(math.degrees(ref), abs=2e-6)
+    # the elliptical cam keeps the neutral line's length exactly; first-order cos 2phi stretches
+    # it at second order, ~ (w0 / r_m)^2 / 2
+    assert abs(out["seed-L80-elliptical-cam"]["inextensibility_error"]) < 1e-9
+    assert out["seed-L80"]["inextensibility_error"] == pytest.approx(
+        (0.5 / 50.375) ** 2 / 2, rel=0.01
+    )

@@ -95,6 +95,7 @@ class SectionResult:
     planar_flanks: dict[int, FlankAnalysis] = field(repr=False)
     radial_clearance: dict[str, float]
     engaged_pairs: dict[str, float]
+    neutral_curve: dict[str, Any] = field(default_factory=dict)
 
     @property
     def theta2(self) -> float:
@@ -415,6 +416,27 @@ def meshing_mask(j: FloatArray, thr: float) -> np.ndarray:
     return out
 
 
+def neutral_curve_report(
+    curve: NeutralCurve, wmin: float, wmax: float, waves: int
+) -> dict[str, Any]:
+    """What a wave-generator model reports of a section (mm, rad): the extreme radial
+    displacements, the inextensibility error (relative length excess of the deformed neutral
+    line over 2 pi r_m) and the tooth-axis rotation mu(phi) = nu - psi on a 5 deg grid."""
+    phi = np.radians(np.arange(-180.0 / waves, 180.0 / waves + 1e-9, 5.0))
+    fr = curve.frame(phi)
+    mu = fr.normal_angle - fr.polar_angle
+    dense = curve.frame(np.linspace(-math.pi / waves, math.pi / waves, 3601))
+    mu_d = dense.normal_angle - dense.polar_angle
+    return {
+        "max_displacement": wmax,
+        "min_displacement": wmin,
+        "inextensibility_error": curve.length_error(),
+        "mu_max": float(np.max(np.abs(mu_d))),
+        "mu_phi": phi,
+        "mu": mu,
+    }
+
+
 def _require_working(
     index: int, w0: float, rc: dict[str, float], conj: dict[int, tuple[float, float] | None]
 ) -> None:
@@ -576,6 +598,7 @@ def design(
         _require_working(k + 1, w0s[k], rc, conj)
         sections.append(
             SectionResult(
+                neutral_curve=neutral_curve_report(curve, wmin, wmax, waves),
                 index=k + 1,
                 axial_position=positions[k],
                 w0=w0s[k],

@@ -43,6 +43,18 @@ def _flank(fa: FlankAnalysis) -> dict[str, Any]:
     }
 
 
+def _neutral(nc: dict[str, Any]) -> dict[str, Any]:
+    if not nc:
+        return {}
+    return {
+        "max_displacement_mm": round(nc["max_displacement"], 9),
+        "min_displacement_mm": round(nc["min_displacement"], 9),
+        "inextensibility_error": float(f"{nc['inextensibility_error']:.3e}"),
+        "mu_max_deg": _deg(nc["mu_max"]),
+        "mu_deg": [[_deg(a), _deg(b)] for a, b in zip(nc["mu_phi"], nc["mu"], strict=True)],
+    }
+
+
 def _section(s: SectionResult) -> dict[str, Any]:
     right = _flank(s.flanks[1])
     return {
@@ -63,6 +75,7 @@ def _section(s: SectionResult) -> dict[str, Any]:
         "left_flank": _flank(s.flanks[-1]),
         "engaged_pairs": s.engaged_pairs,
         "radial_clearance_mm": {k: round(v, 6) for k, v in s.radial_clearance.items()},
+        "neutral_curve": _neutral(s.neutral_curve),
         "envelope": {
             "points": int(s.envelope[1].t.size),
             "residual": s.envelope[1].residual,
