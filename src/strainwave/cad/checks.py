@@ -54,7 +54,9 @@ SCREEN_DEFLECTION = 2e-3
 class SolidCheck:
     """Result of :func:`check_solid`: ``valid`` (BRepCheck), ``closed`` (every shell closed),
     ``solids`` (count), ``volume`` (OCC, tolerance ``occ.VOLUME_TOLERANCE``), ``estimate``
-    (polygon areas integrated along z), ``relative_error`` = volume / estimate - 1."""
+    (polygon areas integrated along z), ``relative_error`` = volume / estimate - 1.
+    ``expected_solids``: the part's solid count (several for the rollers or discs of a wave
+    generator; each solid is then checked valid and closed)."""
 
     name: str
     valid: bool
@@ -63,6 +65,7 @@ class SolidCheck:
     faces: int
     volume: float
     estimate: float
+    expected_solids: int = 1
 
     @property
     def relative_error(self) -> float:
@@ -70,7 +73,12 @@ class SolidCheck:
 
     @property
     def ok(self) -> bool:
-        return self.valid and self.closed and self.solids == 1 and abs(self.relative_error) < 1e-3
+        return (
+            self.valid
+            and self.closed
+            and self.solids == self.expected_solids
+            and abs(self.relative_error) < 1e-3
+        )
 
 
 def volume_estimate(part: Part) -> float:
@@ -105,16 +113,19 @@ def _closed(shape) -> bool:
 
 
 def check_solid(part: Part) -> SolidCheck:
-    """Validity, closedness, solid count and volume against :func:`volume_estimate`."""
+    """Validity, closedness, solid count and volume against :func:`volume_estimate`.  A
+    multi-solid part (``part.solid_count > 1``) is valid and closed only if every solid is."""
     s = part.shape
+    parts = occ.solids(s) if part.solid_count > 1 else [s]
     return SolidCheck(
         part.name,
-        occ.is_valid(s),
-        _closed(s),
+        occ.is_valid(s) and all(occ.is_valid(x) for x in parts),
+        all(_closed(x) for x in parts),
         occ.count(s, "solid"),
         occ.count(s, "face"),
         occ.volume(s),
         volume_estimate(part),
+        part.solid_count,
     )
 
 

@@ -6,7 +6,8 @@
 * ``circular_spline_ruled.step`` / ``.stl`` — two end sections joined by straight lines,
 * ``circular_spline_planar.step`` / ``.stl`` — the planar reference profile along the axis,
 * ``flexspline.step`` / ``.stl`` — the FS deformed at the WG angle,
-* ``wave_generator.step`` / ``.stl`` — the cam at the same angle,
+* ``wave_generator.step`` / ``.stl`` — the wave generator at the same angle: the cam, or the
+  four rollers / two discs as configured (several solids in one compound),
 * ``assembly.step`` — spatial CS, FS and WG as named, coloured parts,
 * ``cad_checks.json`` — validity, volume against the independent estimate, per part.
 
@@ -45,22 +46,25 @@ PART_COLOURS = {
 
 
 def _write_stl(part: Part, path: pathlib.Path) -> None:
-    from build123d import Solid, export_stl
+    from build123d import export_stl
 
     with occ.quiet_stdout():
-        ok = export_stl(
-            Solid(part.shape), str(path), tolerance=STL_TOLERANCE, angular_tolerance=0.2
-        )
+        ok = export_stl(_b3d(part), str(path), tolerance=STL_TOLERANCE, angular_tolerance=0.2)
     if not ok:
         raise CadError(f"STL export failed for {path.name}")
 
 
-def _write_assembly(parts: dict[str, Part], path: pathlib.Path) -> None:
-    from build123d import Color, Compound, Solid, export_step
+def _b3d(part: Part, **kw):
+    """The build123d wrapper of a part: a Solid, or a Compound for a multi-solid part."""
+    from build123d import Compound, Solid
 
-    children = [
-        Solid(p.shape, label=name, color=Color(*PART_COLOURS[name])) for name, p in parts.items()
-    ]
+    return Compound(part.shape, **kw) if part.solid_count > 1 else Solid(part.shape, **kw)
+
+
+def _write_assembly(parts: dict[str, Part], path: pathlib.Path) -> None:
+    from build123d import Color, Compound, export_step
+
+    children = [_b3d(p, label=name, color=Color(*PART_COLOURS[name])) for name, p in parts.items()]
     asm = Compound(children=children, label="strainwave_assembly")
     with occ.quiet_stdout():
         ok = export_step(asm, str(path))

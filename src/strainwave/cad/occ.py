@@ -33,10 +33,11 @@ from OCP.BRepGProp import BRepGProp
 from OCP.BRepLib import BRepLib
 from OCP.BRepMesh import BRepMesh_IncrementalMesh
 from OCP.BRepOffsetAPI import BRepOffsetAPI_ThruSections
+from OCP.BRepPrimAPI import BRepPrimAPI_MakeCylinder
 from OCP.collections import HArray1_double, HArray1_gp_Pnt
 from OCP.GC import GC_MakeArcOfCircle
 from OCP.GeomAPI import GeomAPI_Interpolate
-from OCP.gp import gp_Ax1, gp_Dir, gp_Pln, gp_Pnt, gp_Trsf
+from OCP.gp import gp_Ax1, gp_Ax2, gp_Dir, gp_Pln, gp_Pnt, gp_Trsf
 from OCP.GProp import GProp_GProps
 from OCP.IFSelect import IFSelect_RetDone
 from OCP.ShapeFix import ShapeFix_Face
@@ -68,6 +69,7 @@ __all__ = [
     "common",
     "section_edges",
     "compound",
+    "cylinder",
     "quiet_stdout",
     "atomic_path",
 ]
@@ -239,6 +241,18 @@ def compound(shapes: Sequence[TopoDS_Shape]) -> TopoDS_Compound:
     for s in shapes:
         b.Add(comp, s)
     return comp
+
+
+def cylinder(centre: Sequence[float], radius: float, z0: float, z1: float) -> TopoDS_Shape:
+    """Solid circular cylinder along z (axis through ``centre`` (x, y) mm, ``z0 <= z <= z1``)."""
+    if radius <= 0 or z1 <= z0:
+        raise CadError(f"cylinder needs radius > 0 and z1 > z0, got {radius}, [{z0}, {z1}]")
+    ax = gp_Ax2(_pnt(centre, z0), gp_Dir(0, 0, 1))
+    mk = BRepPrimAPI_MakeCylinder(ax, float(radius), float(z1 - z0))
+    mk.Build()
+    if not mk.IsDone():
+        raise CadError("cylinder construction failed")
+    return mk.Solid()
 
 
 def atomic_path(path: pathlib.Path) -> pathlib.Path:

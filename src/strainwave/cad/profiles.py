@@ -36,6 +36,9 @@ __all__ = [
     "cs_outer_loop",
     "fs_loop",
     "bore_loop",
+    "bore_points",
+    "bore_distance",
+    "circle_loop",
     "loop_points",
     "loop_area",
     "ruled_profile_points",
@@ -268,13 +271,58 @@ def bore_loop(
     curve: NeutralCurve,
     phi_h: float,
     sampling: SamplingParams = DEFAULT_SAMPLING,
+    inset: float = 0.0,
 ) -> list[EdgeSpec]:
     """The FS bore (inner rim wall) of one section: the deformed neutral curve offset inward by
-    ``rf1 - r_m``, so the neutral curve is the middle of the rim (a closed periodic B-spline)."""
+    ``rf1 - r_m``, so the neutral curve is the middle of the rim (a closed periodic B-spline).
+    ``inset`` (mm) moves the loop further inward along the normal (the elliptical cam below
+    its flexible bearing)."""
     n = sampling.bore_points
     phi = np.linspace(0.0, 2 * math.pi, n, endpoint=False)
+    return [EdgeSpec("periodic", bore_points(geom, curve, phi, phi_h, inset))]
+
+
+def bore_points(
+    geom: GearGeometry, curve: NeutralCurve, phi: FloatArray, phi_h: float, inset: float = 0.0
+) -> FloatArray:
+    """Points ``(n, 2)`` of the exact FS bore at material angles ``phi`` (rad), CS frame, WG at
+    ``phi_h``; ``inset`` (mm) further inward along the bore normal."""
+    return _offset_curve(curve, phi, -(geom.rf1 - geom.neutral_radius) - inset, phi_h)
+
+
+def bore_distance(
+    geom: GearGeometry,
+    curve: NeutralCurve,
+    point: FloatArray,
+    phi_h: float,
+    samples: int = 3601,
+) -> tuple[float, float]:
+    """Minimum distance (mm) from ``point`` (CS frame) to the exact bore curve of ``curve`` and
+    the material angle (rad) where it occurs: a dense scan of the closed curve, then a bounded
+    scalar minimisation around the best sample (about 1e-10 mm, independent of OCC)."""
+    from scipy.optimize import minimize_scalar
+
+    point = np.asarray(point, dtype=float)
+    phi = np.linspace(-math.pi, math.pi, samples)
+    d = np.hypot(*(bore_points(geom, curve, phi, phi_h) - point).T)
+    k = int(np.argmin(d))
+    step = phi[1] - phi[0]
+
+    def f(x: float) -> float:
+        return float(np.hypot(*(bore_points(geom, curve, np.array([x]), phi_h)[0] - point)))
+
+    res = minimize_scalar(
+        f, bounds=(phi[k] - step, phi[k] + step), method="bounded", options={"xatol": 1e-12}
+    )
+    return (float(res.fun), float(res.x)) if res.fun < d[k] else (float(d[k]), float(phi[k]))
+
+
+def circle_loop(centre: FloatArray, radius: float) -> list[EdgeSpec]:
+    """A circle (centre ``(2,)`` mm, radius mm) as two arcs, for the area estimates."""
+    c = np.asarray(centre, dtype=float)
     return [
-        EdgeSpec("periodic", _offset_curve(curve, phi, -(geom.rf1 - geom.neutral_radius), phi_h))
+        EdgeSpec("arc", c + polar(radius, [0.0, math.pi / 2, math.pi])),
+        EdgeSpec("arc", c + polar(radius, [math.pi, 1.5 * math.pi, 2 * math.pi])),
     ]
 
 

@@ -17,14 +17,19 @@ from enum import StrEnum
 import numpy as np
 
 from ..analysis.backlash import CircularSplineProfile
+from ..conventions import rotate
 from ..design import DesignResult
 from ..kinematics.neutral_curve import NeutralCurve
+from ..params import WaveGeneratorShape
 from . import CadError, occ
 from .profiles import (
     DEFAULT_SAMPLING,
     EdgeSpec,
     SamplingParams,
+    bore_distance,
     bore_loop,
+    bore_points,
+    circle_loop,
     cs_loop,
     cs_outer_loop,
     fs_loop,
@@ -39,6 +44,7 @@ __all__ = [
     "build_circular_spline",
     "build_flexspline",
     "build_wave_generator",
+    "default_roller_radius",
     "meshing_teeth",
     "Progress",
 ]
@@ -47,6 +53,8 @@ Progress = Callable[[int, int, str], None]
 
 #: Default radial thickness of the CS blank below the tooth root, in modules.
 BLANK_THICKNESS_MODULES = 3.0
+#: Default four-roller roller radius as a fraction of the neutral radius r_m.
+ROLLER_RADIUS_FRACTION = 0.2
 
 
 class CircularSplineModel(StrEnum):
@@ -64,7 +72,9 @@ class Part:
     shape : the OCC solid.  name : part name.  z : (k,) section planes (mm), increasing.
     areas : (k,) polygon areas of the sections (mm^2), for :func:`checks.volume_estimate`.
     ruled : True if the faces are straight between the sections (area linear in z is not
-    implied, the estimate then uses the mid-plane area too).
+    implied, the estimate then uses the mid-plane area too).  ``areas`` are the summed areas of
+    all solids of a multi-solid part (the rollers or discs of a wave generator).
+    solid_count : number of disjoint solids the part is made of (a compound if > 1).
     """
 
     name: str
@@ -74,6 +84,7 @@ class Part:
     ruled: bool
     mid_area: float | None = None
     meta: dict = field(default_factory=dict)
+    solid_count: int = 1
 
 
 def _for_profile(geom, sampling: SamplingParams) -> SamplingParams:
@@ -246,16 +257,152 @@ def build_flexspline(
     )
 
 
-def build_wave_generator(
-    result: DesignResult, *, wg_angle: float = 0.0, sampling: SamplingParams = DEFAULT_SAMPLING
-) -> Part:
-    """The wave generator as a cam whose surface is the deformed FS bore in every section
-    (the bearing between cam and FS is not modelled; the shape follows the configured
-    ``wave_generator.shape`` through the neutral curves, so a four-roller generator appears as
-    the envelope its rollers impose on the bore)."""
+def default_roller_radius(result: DesignResult) -> float:
+    """Default roller radius of a four-roller wave generator: 0.2 r_m (mm)."""
+    return ROLLER_RADIUS_FRACTION * result.geometry.neutral_radius
+
+
+def _roller_centres(
+    result: DesignResult, radius: float, wg_angle: float
+) -> tuple[np.ndarray, list[int], np.ndarray]:
+    """Centres ``(4, 2)`` (CS frame) of the four rollers, the 1-based section each touches and
+    the clearance matrix ``(4, N)`` (mm, distance centre -> bore minus ``radius``).
+
+    Roller j sits at the material angle ``a_j`` in (beta, -beta, pi - beta, pi + beta).  For
+    every section k the candidate centre lies on the bore normal at the bore point of ``a_j``,
+    inward by ``radius`` (so it touches that section's bore there); the straight roller is the
+    candidate that clears the bores of all sections, i.e. the one with the largest minimum
+    clearance (it touches its own section, 0 mm, and clears the others)."""
     geom = result.geometry
+    beta = result.params.wave_generator.installation_angle
+    angles = np.array([beta, -beta, math.pi - beta, math.pi + beta])
+    curves = result.curves
+    centres, touch, clear = [], [], []
+    for a in angles:
+        best = None
+        for k, c in enumerate(curves):
+            cand = bore_points(geom, c, np.array([a]), wg_angle, inset=radius)[0]
+            gaps = np.array([bore_distance(geom, cj, cand, wg_angle)[0] - radius for cj in curves])
+            if best is None or gaps.min() > best[2].min():
+                best = (cand, k + 1, gaps)
+        cand, k1, gaps = best
+        if gaps.min() < 0:
+            # first-order kinematics: the frame normal is not exactly the curve normal, the bore
+            # comes up to ~0.05 um closer beside the contact point; step inward by that much
+            b = bore_points(geom, curves[k1 - 1], np.array([a]), wg_angle)[0]
+            u = (cand - b) / np.hypot(*(cand - b))
+            cand = cand - gaps.min() * u
+            gaps = np.array([bore_distance(geom, cj, cand, wg_angle)[0] - radius for cj in curves])
+            best = (cand, k1, gaps)
+        centres.append(best[0])
+        touch.append(best[1])
+        clear.append(best[2])
+    return np.array(centres), touch, np.array(clear)
+
+
+def build_wave_generator(
+    result: DesignResult,
+    *,
+    wg_angle: float = 0.0,
+    sampling: SamplingParams = DEFAULT_SAMPLING,
+    roller_radius: float | None = None,
+) -> Part:
+    """The wave generator at WG angle ``wg_angle`` (rad), following ``wave_generator.shape``.
+
+    * ``four_roller``: four straight rollers (cylinders of radius ``roller_radius``, default
+      :func:`default_roller_radius` = 0.2 r_m, over ``L - b <= z <= L``) at the material angles
+      +-beta and pi +- beta from the major axis.  Each roller centre lies on the bore normal at
+      its contact point, inward by the roller radius, in the section where the bore at that
+      angle is innermost (for a coned cup with w(beta) > 0 that is section N, the diaphragm
+      end): the roller touches that bore and clears all the others (see :func:`_roller_centres`;
+      the clearances are in ``meta``).  A compound of 4 solids, no hub.
+    * ``two_disc``: two discs (straight cylinders) for section 1 (open end): the neutral-line
+      disc of :class:`~strainwave.kinematics.cams.TwoDiscShape` offset inward by the half wall,
+      radius ``disc_radius - (rf1 - r_m)``, centres at +-``eccentricity`` on the major axis, so
+      the wrapped arc matches the section-1 bore.  A coned cup would need the discs tilted;
+      straight discs cut into the bores of the other sections (less deformed).  2 solids.
+    * every other shape: a cam whose surface is the deformed FS bore in every section (the
+      bearing between cam and FS is not modelled); ``elliptical_cam``: the cam itself, the bore
+      offset inward by ``wave_generator.bearing_thickness``.
+    """
+    geom = result.geometry
+    wg = result.params.wave_generator
     curves, zs = _section_curves(result)
-    loops = [bore_loop(geom, c, wg_angle, sampling) for c in curves]
+    z0, z1 = zs[0], zs[-1]
+    if wg.shape is WaveGeneratorShape.FOUR_ROLLER:
+        rho = roller_radius if roller_radius is not None else default_roller_radius(result)
+        if not 0 < rho < geom.neutral_radius:
+            raise CadError(f"roller radius must be in (0, r_m), got {rho!r} mm")
+        centres, touch, clear = _roller_centres(result, rho, wg_angle)
+        return _cylinders_part(
+            "wave_generator",
+            centres,
+            [rho] * 4,
+            z0,
+            z1,
+            {
+                "kind": "four_roller",
+                "wg_angle": wg_angle,
+                "roller_radius": rho,
+                "centres": centres,
+                "contact_section": touch,
+                "clearance": clear,
+            },
+        )
+    if wg.shape is WaveGeneratorShape.TWO_DISC:
+        disc = result.curves[0].shape  # section 1, the open end
+        rc = disc.disc_radius - (geom.rf1 - geom.neutral_radius)
+        e = disc.eccentricity
+        x, y = rotate(np.zeros(2), np.array([e, -e]), wg_angle)
+        centres = np.stack([x, y], axis=-1)
+        return _cylinders_part(
+            "wave_generator",
+            centres,
+            [rc, rc],
+            z0,
+            z1,
+            {
+                "kind": "two_disc",
+                "wg_angle": wg_angle,
+                "disc_radius": rc,
+                "eccentricity": e,
+                "centres": centres,
+            },
+        )
+    inset = wg.bearing_thickness if wg.shape is WaveGeneratorShape.ELLIPTICAL_CAM else 0.0
+    loops = [bore_loop(geom, c, wg_angle, sampling, inset) for c in curves]
     shape = _faces_from_loops(loops, zs, False, None, False, "")
     areas = np.array([loop_area(lp) for lp in loops])
-    return Part("wave_generator", shape, np.asarray(zs), areas, False, None, {"wg_angle": wg_angle})
+    return Part(
+        "wave_generator",
+        shape,
+        np.asarray(zs),
+        areas,
+        False,
+        None,
+        {"kind": "cam", "wg_angle": wg_angle, "inset": inset},
+    )
+
+
+def _cylinders_part(
+    name: str,
+    centres: np.ndarray,
+    radii: Sequence[float],
+    z0: float,
+    z1: float,
+    meta: dict,
+) -> Part:
+    """A compound of straight cylinders; the volume estimate uses the numpy polygon areas of
+    the circles (not OCC)."""
+    shapes = [occ.cylinder(c, r, z0, z1) for c, r in zip(centres, radii, strict=True)]
+    area = sum(loop_area(circle_loop(c, r)) for c, r in zip(centres, radii, strict=True))
+    return Part(
+        name,
+        occ.compound(shapes),
+        np.array([z0, z1]),
+        np.array([area, area]),
+        True,
+        area,
+        meta,
+        len(shapes),
+    )
