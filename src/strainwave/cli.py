@@ -138,16 +138,7 @@ def cmd_design(args: argparse.Namespace) -> int:
         (tmp / "input.toml").write_text(text, encoding="utf-8")
         # the solids first, so that the bundle's manifest (written last) lists them too
         if args.cad:
-            from .cad_entry import run_cad_checked
-
-            run_cad_checked(
-                params,
-                result,
-                tmp,
-                teeth=args.teeth,
-                wg_angle_deg=args.wg_angle,
-                progress=_Progress("cad"),
-            )
+            _solids(args, params, result, tmp)
 
         if not args.no_bundle:
             try:
@@ -165,24 +156,25 @@ def cmd_design(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_cad(args: argparse.Namespace) -> int:
+def _solids(args: argparse.Namespace, params: object, result: object, out: Path) -> None:
     from .cad_entry import run_cad_checked
+
+    run_cad_checked(
+        params,
+        result,
+        out,
+        teeth=args.teeth,
+        wg_angle_deg=args.wg_angle,
+        progress=_Progress("cad"),
+    )
+
+
+def cmd_cad(args: argparse.Namespace) -> int:
     from .design import design
 
     params, _ = _load(args)
     result = design(params)  # type: ignore[arg-type]
-
-    def work(tmp: Path) -> None:
-        run_cad_checked(
-            params,
-            result,
-            tmp,
-            teeth=args.teeth,
-            wg_angle_deg=args.wg_angle,
-            progress=_Progress("cad"),
-        )
-
-    _with_tmp(Path(args.out), work)
+    _with_tmp(Path(args.out), lambda tmp: _solids(args, params, result, tmp))
     print(f"wrote CAD files to {args.out}")
     return 0
 
