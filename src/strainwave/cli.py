@@ -264,10 +264,7 @@ def main(argv: list[str] | None = None) -> int:
         if getattr(args, "teeth", None) is not None and args.teeth < 1:
             raise InputError("--teeth", f"got {args.teeth}; must be a positive tooth count")
         return int(args.func(args))
-    except _Usage as exc:
-        print(f"strainwave: error: {exc}", file=sys.stderr)
-        return EXIT_INPUT
-    except InputError as exc:
+    except (_Usage, InputError) as exc:
         print(f"strainwave: error: {exc}", file=sys.stderr)
         return EXIT_INPUT
     except DesignError as exc:

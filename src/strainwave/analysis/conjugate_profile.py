@@ -93,12 +93,7 @@ def _zeta_rows(
 ) -> FloatArray:
     """(n_phi, n_radii) angle of the flank at each radius for each position (-inf: not reached)."""
     r, zeta = _transform(curve, flank, z1, z2, phi, flank_samples)
-    z = np.full((phi.size, radii.size), -np.inf)
-    for i in range(phi.size):
-        ok = (radii >= r[i, 0]) & (radii <= r[i, -1])
-        if ok.any():
-            z[i, ok] = np.interp(radii[ok], r[i], zeta[i])
-    return z
+    return np.stack([_at_radii(r[i], zeta[i], radii) for i in range(phi.size)])
 
 
 def _zeta_at(
@@ -112,10 +107,16 @@ def _zeta_at(
 ) -> FloatArray:
     """Angle of the flank at ``radii[i]`` for position ``phi[i]`` (pairwise; -inf: not reached)."""
     r, zeta = _transform(curve, flank, z1, z2, phi, flank_samples)
-    out = np.full(phi.size, -np.inf)
-    for i in range(phi.size):
-        if r[i, 0] <= radii[i] <= r[i, -1]:
-            out[i] = np.interp(radii[i], r[i], zeta[i])
+    return np.array([_at_radii(r[i], zeta[i], radii[i : i + 1])[0] for i in range(phi.size)])
+
+
+def _at_radii(r: FloatArray, zeta: FloatArray, radii: FloatArray) -> FloatArray:
+    """The angle of one placed flank (radially increasing samples) at ``radii``; -inf where the
+    flank does not reach."""
+    out = np.full(radii.size, -np.inf)
+    ok = (radii >= r[0]) & (radii <= r[-1])
+    if ok.any():
+        out[ok] = np.interp(radii[ok], r, zeta)
     return out
 
 
