@@ -17,12 +17,13 @@ from .conjugate.envelope import solve_envelope
 from .conventions import FloatArray
 from .design import design, fs_flanks, section_curve
 from .fitting.involute_fit import fit_involute_flank
+from .geometry.gear import GearGeometry
 from .geometry.involute import cs_space_half_angle
 from .io.config import load_preset
 from .kinematics.motion import wg_angle
 from .kinematics.neutral_curve import NeutralCurve, RigidCircle
 from .kinematics.shapes import FourRollerShape, four_roller_series
-from .params import DesignParams, GearGeometry
+from .params import DesignParams
 
 __all__ = ["CaseResult", "CASES", "run_all", "rigid_pair_case", "swept_boundary"]
 
@@ -291,7 +292,7 @@ def regenerate_flexspline(
     position phi; the region the CS material sweeps there bounds the FS tooth, and its boundary
     at each FS radius (about the FS centre) is the smallest angle from the tooth axis the CS
     flank reaches.  Returns (k,) angles, rad, refined on finer local grids around the best
-    position (as :func:`strainwave.analysis.conjugate_profile.swept_flank`).
+    position (as :func:`strainwave.conjugate.swept.swept_flank`).
     """
     rr = np.linspace(profile.tip_radius, profile.root_radius, cs_samples)
     eta = profile.half_angle(rr, side) * side

@@ -1,0 +1,103 @@
+"""Result types of a design (mm, rad): per flank, per section, the planar comparison, the whole.
+
+Pure data: frozen dataclasses built by :func:`strainwave.design.design`.  Their JSON form
+(results.json) is written and read back by :mod:`strainwave.io.results`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from .analysis.backlash import CSProfile
+from .conjugate.envelope import EnvelopeResult
+from .conventions import FloatArray
+from .fitting.involute_fit import FlankFit
+from .geometry.gear import GearGeometry
+from .kinematics.neutral_curve import NeutralCurve
+from .params import DesignParams
+
+__all__ = ["FlankAnalysis", "SectionResult", "PlanarResult", "DesignResult"]
+
+
+@dataclass(frozen=True)
+class FlankAnalysis:
+    """Backlash of one flank side in one section.
+
+    backlash : (n,) mm over ``DesignResult.phi``; +inf where disengaged.
+    mesh_intervals : list of (lo, hi) rad where |j| <= threshold.
+    interference_intervals : list of (lo, hi) rad where j < -threshold.
+    min_backlash : mm, the minimum over the engaged positions.
+    """
+
+    side: int
+    backlash: FloatArray = field(repr=False)
+    mesh_intervals: list[tuple[float, float]]
+    interference_intervals: list[tuple[float, float]]
+    min_backlash: float
+    min_backlash_phi: float
+
+    @property
+    def mesh_interval(self) -> tuple[float, float] | None:
+        """The longest meshing run (rad), or None."""
+        if not self.mesh_intervals:
+            return None
+        return max(self.mesh_intervals, key=lambda iv: iv[1] - iv[0])
+
+
+@dataclass(frozen=True)
+class SectionResult:
+    """Everything computed in one transverse section (mm, rad)."""
+
+    index: int
+    axial_position: float
+    w0: float
+    envelope: dict[int, EnvelopeResult] = field(repr=False)
+    fit: dict[int, FlankFit] = field(repr=False)
+    profile: CSProfile
+    space_width: float
+    x2: float
+    conjugate_interval: dict[int, tuple[float, float] | None]
+    flanks: dict[int, FlankAnalysis] = field(repr=False)
+    planar_flanks: dict[int, FlankAnalysis] = field(repr=False)
+    radial_clearance: dict[str, float]
+    engaged_pairs: dict[str, float]
+    neutral_curve: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def theta2(self) -> float:
+        return self.profile.theta2_right
+
+    @property
+    def fit_max_deviation(self) -> float:
+        return max(f.max_deviation for f in self.fit.values())
+
+
+@dataclass(frozen=True)
+class PlanarResult:
+    """The planar comparison: one CS profile (that of ``reference_section``) everywhere."""
+
+    reference_section: int
+    profile: CSProfile
+    space_width: float
+    x2: float
+
+
+@dataclass(frozen=True)
+class DesignResult:
+    """The full spatial design and its planar comparison."""
+
+    params: DesignParams
+    geometry: GearGeometry
+    phi: FloatArray = field(repr=False)
+    sections: list[SectionResult]
+    planar: PlanarResult
+    meshing_zone: dict[str, float]
+    meshing_zone_left: dict[str, float]
+    engaged_pairs_spatial: dict[str, float]
+    engaged_pairs_planar: dict[str, float]
+    curves: list[NeutralCurve] = field(repr=False)
+
+    def section(self, index: int) -> SectionResult:
+        """Section by its 1-based index."""
+        return self.sections[index - 1]

@@ -1,0 +1,76 @@
+"""Regression pins: every preset, `strainwave verify` and the seed table agree with the figures
+recorded before the issue-9 refactor (tests/data/golden/README.md says how they were made).
+
+These guard the change of shape (field spec, thin pipeline): 1e-12 relative on every float.
+They are not independent references; those are the closed-form and brute-force tests.
+"""
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from strainwave import design, load_preset
+
+DATA = Path(__file__).parent / "data" / "golden"
+GOLD = json.loads((DATA / "presets_raw.json").read_text())
+
+
+def _raw():
+    # record.py runs its recording at import when executed as a script; import only `raw`
+    src = (DATA / "record.py").read_text().split("names = sys.argv")[0]
+    ns: dict = {}
+    exec(compile(src, str(DATA / "record.py"), "exec"), ns)
+    return ns["raw"]
+
+
+def _compare(a, b, path=""):
+    if isinstance(a, dict):
+        assert set(a) == set(b), f"{path}: keys {sorted(set(a) ^ set(b))}"
+        for k in a:
+            _compare(a[k], b[k], f"{path}.{k}")
+    elif isinstance(a, list):
+        assert len(a) == len(b), f"{path}: length {len(a)} != {len(b)}"
+        for i, (x, y) in enumerate(zip(a, b, strict=True)):
+            _compare(x, y, f"{path}[{i}]")
+    elif isinstance(a, float) and isinstance(b, float):
+        assert math.isclose(a, b, rel_tol=1e-12, abs_tol=1e-15), f"{path}: {a!r} != {b!r}"
+    else:
+        assert a == b, f"{path}: {a!r} != {b!r}"
+
+
+FAST = [n for n in GOLD if not n.startswith("dcta")]
+
+
+@pytest.mark.parametrize("name", FAST)
+def test_preset_figures_unchanged(name):
+    got = json.loads(json.dumps(_raw()(design(load_preset(name)))))
+    _compare(got, GOLD[name], name)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", [n for n in GOLD if n.startswith("dcta")])
+def test_dcta_figures_unchanged(name):
+    got = json.loads(json.dumps(_raw()(design(load_preset(name)))))
+    _compare(got, GOLD[name], name)
+
+
+def test_seed_table_unchanged(tmp_path, capsys):
+    from strainwave.cli import main
+
+    assert (
+        main(["design", "--example", "seed-L80", "--out", str(tmp_path / "o"), "--no-bundle"]) == 0
+    )
+    out = capsys.readouterr().out.splitlines()
+    want = (DATA / "seed_table.txt").read_text().splitlines()
+    # the last line names the output directory
+    assert out[:-1] == want[:-1]
+
+
+@pytest.mark.slow
+def test_verify_output_unchanged(capsys):
+    from strainwave.cli import main
+
+    assert main(["verify"]) == 0
+    assert capsys.readouterr().out.splitlines() == (DATA / "verify.txt").read_text().splitlines()
