@@ -157,7 +157,7 @@ def cmd_design(args: argparse.Namespace) -> int:
 
 
 def _solids(args: argparse.Namespace, params: object, result: object, out: Path) -> None:
-    from .cad_entry import run_cad_checked
+    from .cad.entry import run_cad_checked
 
     run_cad_checked(
         params,

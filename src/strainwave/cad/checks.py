@@ -276,9 +276,9 @@ def section_clearance(
     lo = s.profile.tip_radius - 0.3 * geom.module
     hi = s.profile.root_radius + 0.1 * geom.module
     pitch = 2 * math.pi / geom.z2
-    teeth = np.asarray(list(teeth))
-    out = {1: np.empty(teeth.size), -1: np.empty(teeth.size)}
-    for n, i in enumerate(teeth):
+    idx = np.asarray(list(teeth), dtype=int)
+    out = {1: np.empty(idx.size), -1: np.empty(idx.size)}
+    for n, i in enumerate(idx):
         axis = i * pitch
         for side in (1, -1):
             rel_f = (fa - axis + math.pi) % (2 * math.pi) - math.pi
@@ -293,8 +293,8 @@ def section_clearance(
             e_f = fe[fo[mf][k]]
             e_c = ce[co[mc][j[k]]]
             out[side][n] = _exact_distance(e_f, e_c)
-    phis = tooth_material_angles(geom.z1, geom.z2, wg_angle_rad, teeth)
-    return SectionClearance(section, z, teeth, phis, out)
+    phis = tooth_material_angles(geom.z1, geom.z2, wg_angle_rad, idx.tolist())
+    return SectionClearance(section, z, idx, phis, out)
 
 
 def core_backlash(

@@ -27,7 +27,7 @@ import tempfile
 from collections.abc import Callable
 
 from ..design import DesignResult
-from ..errors import StrainwaveError
+from ..errors import InputError, StrainwaveError
 from ..params import DesignParams
 from . import CadError, occ
 from .checks import check_solid
@@ -102,13 +102,19 @@ def run_cad(
 
     Raises
     ------
+    InputError
+        ``teeth`` outside ``[1, z1 - 1]`` or a non-finite ``wg_angle_deg`` (named by those
+        parameter names; the CLI words them as its options).
     CadError (a :class:`~strainwave.errors.StrainwaveError`)
         With one line naming the part that failed; nothing is left in ``out_dir`` then.
     """
     if not math.isfinite(wg_angle_deg):
-        raise CadError(f"--wg-angle must be finite, got {wg_angle_deg!r}")
-    if teeth is not None and teeth < 1:
-        raise CadError(f"--teeth must be >= 1, got {teeth}")
+        raise InputError("wg_angle_deg", f"must be finite, got {wg_angle_deg!r}")
+    if teeth is not None and not 1 <= teeth < result.geometry.z1:
+        raise InputError(
+            "teeth",
+            f"got {teeth!r}; must be a whole number of teeth from 1 to {result.geometry.z1 - 1}",
+        )
     phi_h = math.radians(wg_angle_deg)
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

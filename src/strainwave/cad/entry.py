@@ -1,32 +1,83 @@
-"""Thin bridge from the CLI to the optional CAD adapter (``strainwave[cad]``)."""
+"""Entry of the CAD adapter for the command line: check the CAD inputs, then :func:`run_cad`.
+
+Importing this module imports :mod:`strainwave.cad`, which raises
+:class:`~strainwave.cad.CadExtraMissingError` (a :class:`~strainwave.errors.StrainwaveError`
+naming the extra to install) when build123d / OCP / trimesh / manifold3d are missing.
+
+Input errors are :class:`~strainwave.errors.InputError` naming the parameter (``teeth``,
+``wg_angle_deg``, or the design key ``cup.circular_spline_outer_radius_mm``); the CLI turns them
+into its own wording and exit code 2.
+"""
 
 from __future__ import annotations
 
-from pathlib import Path
+import math
+import pathlib
 from typing import Any
 
-from .errors import StrainwaveError
+from ..design import DesignResult
+from ..errors import InputError
+from ..params import DesignParams
+from .command import run_cad
 
-__all__ = ["run_cad_checked"]
+__all__ = ["run_cad_checked", "check_cad_inputs"]
+
+#: The design key of the CS blank outer radius (named in its error).
+OUTER_RADIUS_KEY = "cup.circular_spline_outer_radius_mm"
 
 
-def run_cad_checked(params: Any, result: Any, out_dir: Path, **kw: Any) -> list[Path]:
-    """Call :func:`strainwave.cad.command.run_cad`, or say which extra to install."""
-    try:
-        import build123d  # noqa: F401
-    except ImportError:
-        raise StrainwaveError(
-            'the CAD extra is not installed: pip install "strainwave[cad]"'
-        ) from None
-    from .cad.command import run_cad  # type: ignore[import-not-found, unused-ignore]
+def check_cad_inputs(
+    params: DesignParams,
+    result: DesignResult,
+    *,
+    teeth: int | None = None,
+    wg_angle_deg: float = 0.0,
+) -> float | None:
+    """Check the CAD inputs before anything is built; return the configured CS outer radius.
 
-    outer = getattr(getattr(params, "cup", None), "circular_spline_outer_radius", None)
+    Raises
+    ------
+    InputError
+        ``teeth`` not an integer in ``[1, z1 - 1]`` (None = all teeth), ``wg_angle_deg`` not a
+        finite number, or a CS outer radius that does not exceed the largest CS root radius.
+    """
+    z1 = result.geometry.z1
+    if teeth is not None and (
+        isinstance(teeth, bool) or not isinstance(teeth, int) or not 1 <= teeth < z1
+    ):
+        raise InputError(
+            "teeth", f"got {teeth!r}; must be a whole number of teeth from 1 to {z1 - 1}"
+        )
+    if isinstance(wg_angle_deg, bool) or not isinstance(wg_angle_deg, int | float):
+        raise InputError("wg_angle_deg", f"must be a number of degrees, got {wg_angle_deg!r}")
+    if not math.isfinite(wg_angle_deg):
+        raise InputError("wg_angle_deg", f"must be finite, got {wg_angle_deg!r}")
+    outer = params.cup.circular_spline_outer_radius
     if outer is not None:
         root = max(s.profile.root_radius for s in result.sections)
-        if outer <= root:
-            raise StrainwaveError(
-                f"cup.circular_spline_outer_radius_mm: got {outer} mm; it must exceed the CS "
-                f"root radius {root:.4f} mm"
+        if not outer > root:
+            raise InputError(
+                OUTER_RADIUS_KEY,
+                f"got {outer:g} mm; it must exceed the largest CS root radius {root:.4f} mm",
             )
+    return outer
+
+
+def run_cad_checked(
+    params: object, result: object, out_dir: pathlib.Path, **kw: Any
+) -> list[pathlib.Path]:
+    """:func:`strainwave.cad.command.run_cad` after :func:`check_cad_inputs`; the configured
+    CS outer radius is used unless ``outer_radius`` is given.  ``params`` / ``result`` are a
+    :class:`~strainwave.params.DesignParams` and its :class:`~strainwave.design.DesignResult`
+    (typed ``object`` for callers that hold them untyped; checked here)."""
+    if not isinstance(params, DesignParams) or not isinstance(result, DesignResult):
+        raise TypeError(
+            f"run_cad_checked needs DesignParams and DesignResult, got "
+            f"{type(params).__name__} and {type(result).__name__}"
+        )
+    outer = check_cad_inputs(
+        params, result, teeth=kw.get("teeth"), wg_angle_deg=kw.get("wg_angle_deg", 0.0)
+    )
+    if outer is not None:
         kw.setdefault("outer_radius", outer)
     return list(run_cad(params, result, out_dir, **kw))

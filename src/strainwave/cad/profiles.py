@@ -19,13 +19,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ..analysis.backlash import CircularSplineProfile
+from ..analysis.backlash import CSProfile
 from ..conventions import FloatArray, rotate
 from ..design import fs_flanks
+from ..geometry.gear import GearGeometry
 from ..kinematics.motion import tooth_to_cs
 from ..kinematics.neutral_curve import NeutralCurve
-from ..params import GearGeometry
 
 __all__ = [
     "EdgeSpec",
@@ -88,10 +89,11 @@ class SamplingParams:
 DEFAULT_SAMPLING = SamplingParams()
 
 
-def polar(radius: FloatArray, angle: FloatArray) -> FloatArray:
-    """Points ``(n, 2)`` at ``radius`` (mm) and angle (rad, from +y towards +x)."""
-    radius, angle = np.broadcast_arrays(np.asarray(radius, float), np.asarray(angle, float))
-    return np.stack([radius * np.sin(angle), radius * np.cos(angle)], axis=-1)
+def polar(radius: ArrayLike, angle: ArrayLike) -> FloatArray:
+    """Points ``(n, 2)`` at ``radius`` (mm) and angle (rad, from +y towards +x); scalars and
+    sequences broadcast against each other."""
+    r, a = np.broadcast_arrays(np.asarray(radius, float), np.asarray(angle, float))
+    return np.stack([r * np.sin(a), r * np.cos(a)], axis=-1)
 
 
 def tooth_material_angles(z1: int, z2: int, phi_h: float, teeth: Sequence[int]) -> FloatArray:
@@ -106,12 +108,12 @@ def nearest_teeth(count: int, centre_angle: float, pitch_count: int) -> list[int
     return list(range(lo, lo + count))
 
 
-def _flank_radii(profile: CircularSplineProfile, n: int) -> FloatArray:
+def _flank_radii(profile: CSProfile, n: int) -> FloatArray:
     return np.linspace(profile.tip_radius, profile.root_radius, n)
 
 
 def cs_loop(
-    profile: CircularSplineProfile,
+    profile: CSProfile,
     z2: int,
     spaces: Sequence[int] | None = None,
     outer_radius: float | None = None,
@@ -126,7 +128,7 @@ def cs_loop(
     CS teeth around it and closed by radial lines and an arc at ``outer_radius``.
     """
     full = spaces is None
-    idx = list(range(z2)) if full else list(spaces)
+    idx = list(range(z2)) if spaces is None else list(spaces)
     R = _flank_radii(profile, sampling.flank_points)
     eta_r = profile.half_angle(R, 1)
     eta_l = profile.half_angle(R, -1)
@@ -182,7 +184,7 @@ def _wg_to_cs(points: FloatArray, phi_h: float) -> FloatArray:
     return np.stack([x, y], axis=-1)
 
 
-def _offset_curve(curve: NeutralCurve, phi: FloatArray, offset: float, phi_h: float) -> FloatArray:
+def _offset_curve(curve: NeutralCurve, phi: ArrayLike, offset: float, phi_h: float) -> FloatArray:
     """Points ``P(phi) + offset N(phi)`` of the deformed neutral curve, in the CS frame."""
     fr = curve.frame(np.asarray(phi, dtype=float))
     nu = fr.normal_angle
@@ -207,12 +209,11 @@ def fs_loop(
     normal down to the bore and the bore between them.
     """
     full = teeth is None
-    idx = list(range(geom.z1)) if full else list(teeth)
+    idx = list(range(geom.z1)) if teeth is None else list(teeth)
     fl = fs_flanks(geom, geom.rf1)
     t = np.linspace(fl[1].t_min, fl[1].t_max, sampling.flank_points)
     phis = tooth_material_angles(geom.z1, geom.z2, phi_h, idx)
     frame = curve.frame(phis)
-    fr_type = type(frame)
     phi_arr = np.full(len(idx), phi_h)
     left_s1 = fl[-1].points(t)  # root -> tip
     right_s1 = fl[1].points(t[::-1])  # tip -> root
@@ -262,7 +263,6 @@ def fs_loop(
             EdgeSpec("spline", _offset_curve(curve, np.linspace(f1, f0, nb), -h_root, phi_h))
         )
         edges.append(EdgeSpec("line", np.array([bot0, top0])))
-    del fr_type
     return edges
 
 
@@ -391,8 +391,8 @@ def loop_area(edges: Sequence[EdgeSpec], per_edge: int = 64) -> float:
 
 
 def ruled_profile_points(
-    first: CircularSplineProfile,
-    last: CircularSplineProfile,
+    first: CSProfile,
+    last: CSProfile,
     fraction: float,
     side: int,
     n: int = 401,

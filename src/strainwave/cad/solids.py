@@ -16,9 +16,11 @@ from enum import StrEnum
 
 import numpy as np
 
-from ..analysis.backlash import CircularSplineProfile
+from ..analysis.backlash import CSProfile
 from ..conventions import rotate
 from ..design import DesignResult
+from ..errors import InputError
+from ..kinematics.cams import TwoDiscShape
 from ..kinematics.neutral_curve import NeutralCurve
 from ..params import WaveGeneratorShape
 from . import CadError, occ
@@ -107,7 +109,7 @@ def meshing_teeth(result: DesignResult, count: int, phi_h: float, z: int) -> lis
     """``count`` consecutive tooth (or space) indices centred on the meshing zone: the WG major
     axis at ``phi_h`` (the meshing zones of both flanks are symmetric about it)."""
     if not 1 <= count <= z:
-        raise CadError(f"teeth must be in [1, {z}], got {count}")
+        raise InputError("teeth", f"must be in [1, {z}], got {count}")
     return nearest_teeth(count, phi_h, z)
 
 
@@ -140,7 +142,7 @@ def _faces_from_loops(
 
 def _cs_profiles(
     result: DesignResult, model: CircularSplineModel
-) -> tuple[list[CircularSplineProfile], list[float], bool]:
+) -> tuple[list[CSProfile], list[float], bool]:
     secs = result.sections[::-1]  # increasing z: section N first
     if model is CircularSplineModel.SPATIAL:
         return [s.profile for s in secs], [s.axial_position for s in secs], False
@@ -150,7 +152,7 @@ def _cs_profiles(
             [secs[0].axial_position, secs[-1].axial_position],
             True,
         )
-    p = result.planar.profile
+    p: CSProfile = result.planar.profile
     return [p, p], [secs[0].axial_position, secs[-1].axial_position], True
 
 
@@ -177,7 +179,7 @@ def build_circular_spline(
     geom = result.geometry
     ro = outer_radius if outer_radius is not None else default_outer_radius(result)
     if ro <= max(s.profile.root_radius for s in result.sections):
-        raise CadError(f"CS outer radius {ro:.4f} mm must exceed the root radius")
+        raise InputError("outer_radius", f"CS outer radius {ro:.4f} mm must exceed the root radius")
     profiles, zs, ruled = _cs_profiles(result, model)
     spaces = None if teeth is None else meshing_teeth(result, teeth, wg_angle, geom.z2)
     sampling = _for_profile(geom, sampling)
@@ -277,26 +279,29 @@ def _roller_centres(
     beta = result.params.wave_generator.installation_angle
     angles = np.array([beta, -beta, math.pi - beta, math.pi + beta])
     curves = result.curves
-    centres, touch, clear = [], [], []
+    centres: list[np.ndarray] = []
+    touch: list[int] = []
+    clear: list[np.ndarray] = []
+
+    def gaps_of(centre: np.ndarray) -> np.ndarray:
+        return np.array([bore_distance(geom, cj, centre, wg_angle)[0] - radius for cj in curves])
+
     for a in angles:
-        best = None
-        for k, c in enumerate(curves):
-            cand = bore_points(geom, c, np.array([a]), wg_angle, inset=radius)[0]
-            gaps = np.array([bore_distance(geom, cj, cand, wg_angle)[0] - radius for cj in curves])
-            if best is None or gaps.min() > best[2].min():
-                best = (cand, k + 1, gaps)
-        cand, k1, gaps = best
+        cands = [bore_points(geom, c, np.array([a]), wg_angle, inset=radius)[0] for c in curves]
+        all_gaps = [gaps_of(c) for c in cands]
+        # the first candidate with the largest minimum clearance (ties keep the earlier one)
+        k = max(range(len(cands)), key=lambda i: (all_gaps[i].min(), -i))
+        cand, k1, gaps = cands[k], k + 1, all_gaps[k]
         if gaps.min() < 0:
             # first-order kinematics: the frame normal is not exactly the curve normal, the bore
             # comes up to ~0.05 um closer beside the contact point; step inward by that much
             b = bore_points(geom, curves[k1 - 1], np.array([a]), wg_angle)[0]
             u = (cand - b) / np.hypot(*(cand - b))
             cand = cand - gaps.min() * u
-            gaps = np.array([bore_distance(geom, cj, cand, wg_angle)[0] - radius for cj in curves])
-            best = (cand, k1, gaps)
-        centres.append(best[0])
-        touch.append(best[1])
-        clear.append(best[2])
+            gaps = gaps_of(cand)
+        centres.append(cand)
+        touch.append(k1)
+        clear.append(gaps)
     return np.array(centres), touch, np.array(clear)
 
 
@@ -350,7 +355,9 @@ def build_wave_generator(
             },
         )
     if wg.shape is WaveGeneratorShape.TWO_DISC:
-        disc = result.curves[0].shape  # section 1, the open end
+        disc = getattr(result.curves[0], "shape", None)  # section 1, the open end
+        if not isinstance(disc, TwoDiscShape):
+            raise CadError("a two-disc wave generator needs the two-disc neutral curve")
         rc = disc.disc_radius - (geom.rf1 - geom.neutral_radius)
         e = disc.eccentricity
         x, y = rotate(np.zeros(2), np.array([e, -e]), wg_angle)

@@ -17,7 +17,7 @@ from typing import Any, TypeVar
 import matplotlib as mpl
 import numpy as np
 from matplotlib.axes import Axes
-from matplotlib.colors import ListedColormap, SymLogNorm
+from matplotlib.colors import Colormap, ListedColormap, SymLogNorm
 from matplotlib.figure import Figure
 
 __all__ = [
@@ -32,7 +32,8 @@ __all__ = [
     "section_label",
 ]
 
-RC = {
+#: rcParams of every figure (keys typed loosely: matplotlib types them as a Literal union).
+RC: dict[Any, Any] = {
     "svg.hashsalt": "strainwave",  # fixed ids in the SVG instead of random uuids
     "svg.fonttype": "path",  # text as paths: no font needed in the viewer, same bytes everywhere
     "font.size": 8.5,
@@ -100,7 +101,7 @@ def new_axes(ax: Axes | None, figsize: tuple[float, float] = (6.4, 4.0)) -> Axes
         return fig.add_subplot()
 
 
-def backlash_cmap() -> ListedColormap:
+def backlash_cmap() -> Colormap:
     """Diverging map for the signed backlash: reds (interference, j < 0) | blues (gap, j > 0).
 
     Neither end is white, so a blank (white) cell always means *disengaged*.

@@ -63,6 +63,7 @@ def backlash_map_figure(result) -> Figure:
         axs[0].backlash_mappable, ax=list(axs), shrink=0.9, extend="neither", pad=0.02
     )
     vmax = norm.vmax
+    assert vmax is not None  # backlash_norm always sets both limits
     ticks = [0.0]
     v = norm.linthresh
     while v <= vmax * 1.0001:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.patches import Patch, Polygon
 
@@ -182,7 +183,7 @@ def plot_meshing_snapshot(
     return ax
 
 
-def snapshot_legend_handles() -> list[Patch]:
+def snapshot_legend_handles() -> list[Artist]:
     """Legend entries shared by the snapshot panels."""
     from matplotlib.lines import Line2D
 

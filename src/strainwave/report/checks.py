@@ -209,7 +209,7 @@ def _theta2(r: DesignResult) -> list[Check]:
         d = np.diff(th)
         if not (np.all(d >= 0) or np.all(d <= 0)):
             bad.append(name)
-    th = [math.degrees(s.profile.theta2_right) for s in r.sections]
+    th_deg = [math.degrees(s.profile.theta2_right) for s in r.sections]
     return [
         Check(
             "SW-TH-001",
@@ -217,7 +217,8 @@ def _theta2(r: DesignResult) -> list[Check]:
             "θ2 monotonic along the axis",
             f"θ2 is not monotonic on the {' and '.join(bad)} flank"
             if bad
-            else f"θ2 runs monotonically from {th[0]:.5f}° (S1) to {th[-1]:.5f}° (S{len(th)})",
+            else f"θ2 runs monotonically from {th_deg[0]:.5f}° (S1) to {th_deg[-1]:.5f}° "
+            f"(S{len(th_deg)})",
         )
     ]
 
