@@ -1,8 +1,10 @@
 """Command-line interface: parse, load, call the library, write.  No numerics here.
 
-Every failure prints one line ``strainwave: error: ...`` on stderr and exits non-zero; nothing
-is written to the output directory unless the whole run succeeded (outputs are written to a
-temporary sibling directory and moved into place at the end).
+Every failure prints one line ``strainwave: error: ...`` on stderr and exits non-zero (2: bad
+input or ``--out``, 3: the design cannot work, 4: any other failure; 128+n on SIGINT, SIGTERM,
+SIGHUP), never a traceback.  ``--out`` is checked before any computation and the new files are
+switched in only when the whole run succeeded (:mod:`strainwave.io.outdir`); the design file is
+read once (:mod:`strainwave.io.source`).
 """
 
 from __future__ import annotations
@@ -10,14 +12,14 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import shutil
 import sys
-import tempfile
-from collections.abc import Callable
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from . import __version__
 from .errors import StrainwaveError
+from .io.outdir import Interrupted, OutDirError, OutputDir, SwitchError, handle_signals
 
 EXIT_INPUT = 2
 EXIT_DESIGN = 3
@@ -44,20 +46,52 @@ class _Progress:
         sys.stderr.flush()
 
 
-def _load(args: argparse.Namespace) -> tuple[object, str]:
-    from .io.config import load_config, load_preset, preset_text
-
-    if getattr(args, "example", None):
-        return load_preset(args.example), preset_text(args.example)
-    if not args.config:
-        raise _Usage("give a CONFIG.toml file or --example NAME (see `strainwave examples`)")
-    path = Path(args.config)
-    params = load_config(path)
-    return params, path.read_text(encoding="utf-8")
-
-
 class _Usage(Exception):
     pass
+
+
+class _Input:
+    """The design input of a run: the parameters and the exact bytes they came from."""
+
+    def __init__(self, params: object, data: bytes) -> None:
+        self.params = params
+        self.data = data
+        #: ``data`` as text (a byte-order mark kept): what the manifest and report record
+        self.text = data.decode("utf-8")
+
+
+def _load(args: argparse.Namespace) -> _Input:
+    """Read CONFIG (once) or the preset of ``--example``; parse and validate it."""
+    from .io.config import load_preset, loads_config, preset_text
+    from .io.source import read_source
+
+    if args.config is not None and getattr(args, "example", None):
+        raise _Usage(f"give either CONFIG ({args.config!r}) or --example {args.example}, not both")
+    if getattr(args, "example", None):
+        text = preset_text(args.example)
+        return _Input(load_preset(args.example), text.encode("utf-8"))
+    if not args.config:
+        raise _Usage("give a CONFIG.toml file or --example NAME (see `strainwave examples`)")
+    src = read_source(args.config)
+    return _Input(loads_config(src.text, src.name, src.base_dir), src.data)
+
+
+@contextmanager
+def _output(args: argparse.Namespace) -> Iterator[OutputDir]:
+    """Check ``--out`` (before any computation) and yield it opened; clean up on any exit."""
+    out = OutputDir(args.out, force=args.force)
+    with out:
+        yield out
+
+
+def _write_input(tmp: Path, inp: _Input) -> None:
+    (tmp / "input.toml").write_bytes(inp.data)
+
+
+def _write_manifest(tmp: Path, inp: _Input) -> None:
+    from .io.manifest import write_manifest
+
+    write_manifest(tmp, input_text=inp.text, input_name=getattr(inp.params, "name", None))
 
 
 def _table(result: object) -> str:
@@ -101,54 +135,34 @@ def _table(result: object) -> str:
     return "\n".join(lines)
 
 
-def _commit_dir(tmp: Path, out: Path) -> None:
-    """Move the finished files from ``tmp`` into ``out``."""
-    out.mkdir(parents=True, exist_ok=True)
-    for item in sorted(tmp.iterdir()):
-        dest = out / item.name
-        if dest.is_dir() and item.is_dir():
-            shutil.rmtree(dest)
-        os.replace(item, dest)
-    shutil.rmtree(tmp, ignore_errors=True)
-
-
-def _with_tmp(out: Path, work: Callable[[Path], None]) -> None:
-    out = out.resolve()
-    parent = out.parent
-    parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=parent))
-    try:
-        work(tmp)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    _commit_dir(tmp, out)
-
-
 def cmd_design(args: argparse.Namespace) -> int:
     from .design import design
     from .io.results import dumps_result
 
-    params, text = _load(args)
-    result = design(params, progress=_Progress("design"))  # type: ignore[arg-type]
     notes: list[str] = []
-
-    def work(tmp: Path) -> None:
+    with _output(args) as out:
+        assert out.tmp is not None
+        tmp = out.tmp
+        inp = _load(args)
+        params = inp.params
+        result = design(params, progress=_Progress("design"))  # type: ignore[arg-type]
         (tmp / "results.json").write_text(dumps_result(result), encoding="utf-8")
-        (tmp / "input.toml").write_text(text, encoding="utf-8")
+        _write_input(tmp, inp)
         # the solids first, so that the bundle's manifest (written last) lists them too
         if args.cad:
             _solids(args, params, result, tmp)
-
+        bundled = False
         if not args.no_bundle:
             try:
                 from .report.bundle import write_bundle  # optional extra
             except ImportError as exc:
                 notes.append(f"bundle skipped ({exc}); install strainwave[plot]")
             else:
-                write_bundle(result, tmp, input_text=text, progress=_Progress("bundle"))
-
-    _with_tmp(Path(args.out), work)
+                write_bundle(result, tmp, input_text=inp.text, progress=_Progress("bundle"))
+                bundled = True
+        if not bundled:  # the bundle writes its own manifest
+            _write_manifest(tmp, inp)
+        out.commit()
     print(_table(result))
     for n in notes:
         print(f"note: {n}")
@@ -171,10 +185,17 @@ def _solids(args: argparse.Namespace, params: object, result: object, out: Path)
 
 def cmd_cad(args: argparse.Namespace) -> int:
     from .design import design
+    from .io.results import dumps_result
 
-    params, _ = _load(args)
-    result = design(params)  # type: ignore[arg-type]
-    _with_tmp(Path(args.out), lambda tmp: _solids(args, params, result, tmp))
+    with _output(args) as out:
+        assert out.tmp is not None
+        inp = _load(args)
+        result = design(inp.params)  # type: ignore[arg-type]
+        (out.tmp / "results.json").write_text(dumps_result(result), encoding="utf-8")
+        _write_input(out.tmp, inp)
+        _solids(args, inp.params, result, out.tmp)
+        _write_manifest(out.tmp, inp)
+        out.commit()
     print(f"wrote CAD files to {args.out}")
     return 0
 
@@ -222,9 +243,23 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     def src(sp: argparse.ArgumentParser) -> None:
-        sp.add_argument("config", nargs="?", help="design file (TOML)")
+        sp.add_argument(
+            "config", nargs="?", help="design file (TOML, UTF-8); '-' reads standard input"
+        )
         sp.add_argument("--example", metavar="NAME", help="use a built-in preset instead")
-        sp.add_argument("--out", required=True, metavar="DIR", help="output directory")
+        sp.add_argument(
+            "--out",
+            required=True,
+            metavar="DIR",
+            help="output directory: created if missing; an earlier strainwave bundle in it is "
+            "replaced (files its manifest.json does not list are never touched)",
+        )
+        sp.add_argument(
+            "--force",
+            action="store_true",
+            help="write into a non-empty DIR that holds no strainwave manifest.json (only the "
+            "files strainwave writes are written; nothing else is touched)",
+        )
         sp.add_argument(
             "--teeth",
             type=int,
@@ -257,6 +292,24 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line ``argv`` (default ``sys.argv[1:]``); return the exit status.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after the program name.
+
+    Returns
+    -------
+    int
+        0 on success, 2 bad input or ``--out``, 3 a design error, 4 any other failure,
+        128+n when interrupted by signal n (SIGINT, SIGTERM, SIGHUP).
+    """
+    with handle_signals():
+        return _main(argv)
+
+
+def _main(argv: list[str] | None) -> int:
     from .errors import DesignError, InputError
 
     try:
@@ -264,6 +317,13 @@ def main(argv: list[str] | None = None) -> int:
         if getattr(args, "teeth", None) is not None and args.teeth < 1:
             raise InputError("--teeth", f"got {args.teeth}; must be a positive tooth count")
         return int(args.func(args))
+    except OutDirError as exc:
+        hint = " (or pass --force: only the files strainwave writes are written)"
+        print(f"strainwave: error: --out: {exc}{hint if exc.forceable else ''}", file=sys.stderr)
+        return EXIT_INPUT
+    except SwitchError as exc:
+        print(f"strainwave: error: --out: {exc}", file=sys.stderr)
+        return EXIT_FAIL
     except (_Usage, InputError) as exc:
         print(f"strainwave: error: {exc}", file=sys.stderr)
         return EXIT_INPUT
@@ -276,6 +336,9 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:
         sys.stderr.close()  # the reader (e.g. `head`) went away: not an error of ours
         return 0
+    except Interrupted as exc:
+        print(f"strainwave: interrupted ({exc.name})", file=sys.stderr)
+        return 128 + exc.signum
     except KeyboardInterrupt:
         print("strainwave: interrupted", file=sys.stderr)
         return 130
