@@ -20,7 +20,6 @@ from strainwave.io.config import preset_text  # noqa: E402
 from strainwave.io.manifest import MANIFEST_NAME, sha256_file, verify_manifest  # noqa: E402
 from strainwave.io.results import dumps_result  # noqa: E402
 from strainwave.plot import FIGURES  # noqa: E402
-from strainwave.report import bundle as bundle_mod  # noqa: E402
 from strainwave.report.bundle import write_bundle  # noqa: E402
 from strainwave.report.checks import design_checks  # noqa: E402
 
@@ -164,17 +163,34 @@ def test_section_dxf_reads_back_and_matches_csv(bundle, seed80, k):
     assert len(_layer(msp, "ARC", "CS_REFERENCE")) == 2
 
 
+def _textbook_half_angle(theta2: float, radius: float) -> float:
+    """Half angle (rad) of an involute CS space at ``radius`` from the seed's gear data alone
+    (m = 0.5 mm, z2 = 202, alpha = 20 deg): the involute of the base circle r2 cos alpha that is
+    ``theta2`` from the space axis on the pitch circle r2 = m z2 / 2, i.e.
+    theta2 + inv(alpha) - inv(alpha_R) with cos alpha_R = r_b / R."""
+    alpha = math.radians(20.0)
+    rb = 0.5 * 202 / 2 * math.cos(alpha)
+
+    def inv(a: float) -> float:
+        return math.tan(a) - a
+
+    return theta2 + inv(alpha) - inv(math.acos(rb / radius))
+
+
 @pytest.mark.parametrize("k", [1, 9])
 def test_fitted_vertices_lie_on_the_involute_between_tip_and_root(bundle, seed80, k):
     prof = seed80.section(k).profile
     rows = _rows(bundle / f"profiles/section_{k:02d}_fitted.csv")
+    assert len(rows) > 4
     for r in rows:
         x, y = float(r["x_mm"]), float(r["y_mm"])
         radius = math.hypot(x, y)
-        assert prof.tip_radius - 1e-9 <= radius <= prof.root_radius + 1e-9
+        # between the paper's CS tip and root circles (the preset's values)
+        assert 51.7076 - 1e-9 <= radius <= 52.5088 + 1e-9
         a = math.atan2(x, y)  # every vertex (arcs start and end on a flank) is on an involute
         side = 1 if a > 0 else -1
-        assert abs(a) == pytest.approx(float(prof.half_angle(radius, side)), abs=1e-9)
+        th = prof.theta2_right if side > 0 else prof.theta2_left
+        assert abs(a) == pytest.approx(_textbook_half_angle(th, radius), abs=1e-9)
 
 
 def test_ring_dxf_is_one_closed_outline_matching_csv(bundle, seed80):
@@ -244,7 +260,6 @@ def test_a_failing_figure_keeps_the_numerical_results(seed80, tmp_path, monkeypa
     html = (out / "report.html").read_text(encoding="utf-8")
     assert f"SW-PLOT-{specs[0].stem.upper()}" in html and "deliberately broken figure" in html
     assert verify_manifest(out) == []
-    assert bundle_mod is not None
 
 
 # --- a real browser -------------------------------------------------------------------------

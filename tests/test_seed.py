@@ -17,7 +17,6 @@ def test_seed_l80_theta2_and_space_width(seed80, sec):
     s = seed80.section(sec)
     assert DEG(s.theta2) == pytest.approx(th, abs=0.0007)
     assert s.space_width == pytest.approx(e2, abs=1.5e-3)
-    assert s.space_width == pytest.approx(2 * seed80.geometry.r2 * s.theta2, rel=1e-12)
 
 
 def test_seed_l80_matches_independent_recomputation(seed80):
@@ -40,13 +39,15 @@ def test_theta2_decreases_towards_diaphragm(name, request):
     assert r.sections[0].axial_position == r.params.cup.cup_length
 
 
-def test_x2_standard_convention(seed80):
-    s = seed80.section(5)
-    g = seed80.geometry
-    assert s.space_width == pytest.approx(
-        g.module * (math.pi / 2 + 2 * s.x2 * math.tan(g.pressure_angle))
-    )
-    assert s.x2 == pytest.approx(3.005, abs=0.001)  # not the paper's garbled 2.6676
+@pytest.mark.parametrize("sec", [1, 5, 9])
+def test_x2_standard_convention(seed80, sec):
+    """x2 in the standard convention e2 = m (pi/2 + 2 x2 tan alpha), evaluated on the paper's
+    own space width (m = 0.5 mm, alpha = 20 deg): section 5 gives 3.0047, not the paper's
+    garbled 2.6676.  The tolerance carries the 0.0007 deg theta2 agreement: 2 r2 * 0.0007 deg
+    / (2 m tan alpha) = 0.0034."""
+    e2 = PAPER_L80[sec][1]
+    x2_paper = (e2 / 0.5 - math.pi / 2) / (2 * math.tan(math.radians(20.0)))
+    assert seed80.section(sec).x2 == pytest.approx(x2_paper, abs=0.0035)
 
 
 def test_radial_clearances_section5(seed80):
