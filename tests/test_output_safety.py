@@ -285,6 +285,34 @@ def test_hostile_manifest_paths_are_never_touched(tmp_path):
     assert verify_manifest(out) == []
 
 
+def _fake_solids(monkeypatch, names):
+    """Replace the CAD build by one that writes ``names`` (no OCC needed)."""
+    entry = importlib.import_module("strainwave.cad.entry")
+
+    def fake(params, result, out_dir, **kw):
+        paths = []
+        for n in names:
+            (Path(out_dir) / n).write_bytes(f"solid {n}".encode())
+            paths.append(Path(out_dir) / n)
+        return paths
+
+    monkeypatch.setattr(entry, "run_cad_checked", fake)
+
+
+def test_cad_runs_record_their_solids_and_drop_stale_ones(tmp_path, monkeypatch):
+    out = tmp_path / "res"
+    _fake_solids(monkeypatch, ["circular_spline.step", "flexspline.step"])
+    assert main(["design", *FAST, "--cad", "--out", str(out)]) == 0
+    assert listed(out) == {"input.toml", "results.json", "circular_spline.step", "flexspline.step"}
+    assert verify_manifest(out) == []
+    # `strainwave cad` building fewer parts: the solid it no longer builds goes
+    _fake_solids(monkeypatch, ["circular_spline.step"])
+    assert main(["cad", *SEED, "--out", str(out)]) == 0
+    assert listed(out) == {"input.toml", "results.json", "circular_spline.step"}
+    assert not (out / "flexspline.step").exists()
+    assert verify_manifest(out) == []
+
+
 # --- the switch: all or nothing ------------------------------------------------------------------
 
 
