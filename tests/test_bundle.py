@@ -115,6 +115,11 @@ def test_tables_agree_with_the_result(bundle, seed80):
     assert allsp.min() == seed80.engaged_pairs_spatial["min"]
     assert allsp.max() == seed80.engaged_pairs_spatial["max"]
     assert allsp.mean() == pytest.approx(seed80.engaged_pairs_spatial["mean"])
+    # per section: the table's counts give the result's own statistics, exactly
+    for s in seed80.sections:
+        c = np.array([int(r[f"s{s.index:02d}_spatial_pairs"]) for r in pairs])
+        assert (c.min(), c.max()) == (s.engaged_pairs["min"], s.engaged_pairs["max"])
+        assert c.mean() == s.engaged_pairs["mean"]
 
 
 # --- DXF ------------------------------------------------------------------------------------

@@ -19,8 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..analysis.backlash import backlash_curves
+from ..conventions import FloatArray
 from ..design import DesignResult, fs_flanks
-from ..kinematics.motion import tooth_to_cs, wg_angle
 from . import CadError, occ
 from .profiles import polar, ruled_profile_points, tooth_material_angles
 from .solids import Part
@@ -37,6 +37,7 @@ __all__ = [
     "section_clearance",
     "core_backlash",
     "ruled_backlash_difference",
+    "PolylineFlankProfile",
     "MESH_DEFLECTION",
     "SCREEN_DEFLECTION",
 ]
@@ -319,6 +320,59 @@ def core_backlash(
     )[0]
 
 
+class PolylineFlankProfile:
+    """A CS tooth space of space 0 whose flank on one side is given by points ``(n, 2)`` (tip ->
+    root, radius increasing): the :class:`~strainwave.analysis.backlash.CSProfile` that lets
+    the analysis kernel measure the backlash of a flank that exists only as points (the ruled CS
+    section).  ``eta(R)`` is linear in R between the points; the normal distance per unit angle
+    is the base radius ``base_radius`` (exact for an involute of that base circle, and for the
+    ruled section of two such involutes up to their angle difference squared).  Beyond its
+    ends the flank is continued along its end segments."""
+
+    def __init__(
+        self, points: FloatArray, side: int, base_radius: float, pressure_angle: float
+    ) -> None:
+        pts = np.asarray(points, dtype=float)
+        self.radius = np.hypot(pts[:, 0], pts[:, 1])
+        if np.any(np.diff(self.radius) <= 0):
+            raise CadError("a polyline CS flank must run from the tip to the root radius")
+        self.angle = np.arctan2(pts[:, 0], pts[:, 1]) * side
+        self.side = side
+        self.tip_radius = float(self.radius[0])
+        self.root_radius = float(self.radius[-1])
+        self.base_radius = base_radius
+        self.pressure_angle = pressure_angle
+
+    def half_angle(self, radius: FloatArray, side: int) -> FloatArray:
+        """eta(R): linear between the points and continued along the end segments beyond the
+        tip and root radii (the kernel interpolates across those circles)."""
+        if side != self.side:
+            raise CadError(f"this polyline flank is on side {self.side}, not {side}")
+        R, a = self.radius, self.angle
+        x = np.asarray(radius, dtype=float)
+        out = np.interp(x, R, a)
+        lo, hi = x < R[0], x > R[-1]
+        out[lo] = a[0] + (x[lo] - R[0]) * (a[1] - a[0]) / (R[1] - R[0])
+        out[hi] = a[-1] + (x[hi] - R[-1]) * (a[-1] - a[-2]) / (R[-1] - R[-2])
+        return out
+
+    def normal_factor(self, radius: FloatArray, side: int) -> FloatArray:
+        return np.full(np.shape(radius), self.base_radius)
+
+    def theta2(self, side: int) -> float:
+        """The half angle on the pitch circle ``r_b / cos(alpha)``."""
+        r = np.array([self.base_radius / math.cos(self.pressure_angle)])
+        return float(self.half_angle(r, side)[0])
+
+    @property
+    def theta2_right(self) -> float:
+        return self.theta2(1)
+
+    @property
+    def theta2_left(self) -> float:
+        return self.theta2(-1)
+
+
 def _profile_backlash(
     result: DesignResult,
     section: int,
@@ -327,28 +381,18 @@ def _profile_backlash(
     cs_flank: np.ndarray,
     samples: int = 4001,
 ) -> np.ndarray:
-    """The core's backlash definition (:mod:`strainwave.analysis.backlash`) for an arbitrary CS
-    flank of space 0 given by points ``(n, 2)`` (tip -> root): ``j = r_b2 min (eta(R) -
-    zeta_FS(R))`` with ``eta(R)`` interpolated in the flank's (radius, angle) rows, over the FS
-    flank points (``samples``, uniform in roll angle) inside the flank's radial band (mm)."""
+    """Backlash (mm) at material angles ``phi`` of the FS flank on ``side`` in ``section``
+    against the CS flank of space 0 given by points ``(n, 2)`` (tip -> root), by the analysis
+    kernel (:func:`strainwave.analysis.backlash.backlash_curves`) with ``samples`` flank
+    points."""
     geom = result.geometry
-    curve = result.curves[section - 1]
-    full = fs_flanks(geom, max(geom.rf1, geom.rb1 * (1 + 1e-12)))[side]
-    t = np.linspace(full.t_min, full.t_max, samples)
-    phi = np.asarray(phi, dtype=float)
-    fr = curve.frame(phi)
-    phi_h = wg_angle(phi, geom.z1, geom.z2)
-    x = tooth_to_cs(fr, phi_h, full.points(t))  # (k, m, 2)
-    centre = phi_h + fr.polar_angle
-    space = np.round(centre * geom.z2 / (2 * math.pi))
-    r = np.hypot(x[..., 0], x[..., 1])
-    zeta = (np.arctan2(x[..., 0], x[..., 1]) - (2 * math.pi / geom.z2) * space[:, None]) * side
-    R = np.hypot(cs_flank[:, 0], cs_flank[:, 1])
-    eta = np.arctan2(cs_flank[:, 0], cs_flank[:, 1]) * side
-    inside = (r >= R[0]) & (r <= R[-1])
-    delta = np.interp(r, R, eta) - zeta
-    vals = np.where(inside, delta, np.inf).min(axis=1)
-    return geom.rb2 * vals
+    half = math.pi / geom.wave_count
+    ph = (np.asarray(phi, dtype=float) + half) % (2 * half) - half
+    full = fs_flanks(geom, max(geom.rf1, geom.rb1 * (1 + 1e-12)))
+    prof = PolylineFlankProfile(cs_flank, side, geom.rb2, geom.pressure_angle)
+    return backlash_curves(
+        result.curves[section - 1], full[side], ph, geom.z1, geom.z2, [prof], samples
+    )[0]
 
 
 def ruled_backlash_difference(

@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from ..analysis.backlash import engaged_pairs
-from ..design import DesignResult, meshing_mask
+from ..analysis.meshing import meshing_mask
+from ..design import DesignResult
 from ..kinematics.motion import wg_angle
 
 __all__ = [
@@ -181,11 +182,17 @@ def engaged_pairs_table(result: DesignResult) -> tuple[np.ndarray, dict[str, np.
     integer count arrays: ``s{k:02d}_spatial``, ``s{k:02d}_planar`` per section and
     ``all_spatial`` / ``all_planar`` = the maximum over the sections at each position (as
     ``DesignResult.engaged_pairs_spatial`` is computed).  A pair is engaged when either flank
-    meshes (:func:`strainwave.design.meshing_mask`).
+    meshes: the counts are those of the analysis layer
+    (:func:`strainwave.analysis.meshing.meshing_mask` of the result's backlash curves, counted
+    by :func:`strainwave.analysis.backlash.engaged_pairs` on the design's offset grid), so their
+    min / max / mean are the result's ``engaged_pairs`` figures.
     """
     g = result.geometry
     phi = result.phi
-    step = float(phi[1] - phi[0])
+    # the design's step, the same float expression as in design(): phi[1] - phi[0] differs in
+    # the last bit and np.arange then adds a 37th offset (= one pitch, a repeat of offset 0)
+    half = math.pi / g.wave_count
+    step = 2 * half / phi.size
     thr = result.params.analysis.backlash_threshold
     offsets = np.arange(0.0, 2 * math.pi / g.z1, step)
     counts: dict[str, np.ndarray] = {}
