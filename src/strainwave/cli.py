@@ -136,6 +136,7 @@ def _table(result: object) -> str:
 
 
 def cmd_design(args: argparse.Namespace) -> int:
+    """``strainwave design``: results.json, input.toml, the bundle (and solids), manifest."""
     from .design import design
     from .io.results import dumps_result
 
@@ -184,6 +185,7 @@ def _solids(args: argparse.Namespace, params: object, result: object, out: Path)
 
 
 def cmd_cad(args: argparse.Namespace) -> int:
+    """``strainwave cad``: the solids, with results.json, input.toml and the manifest."""
     from .design import design
     from .io.results import dumps_result
 
@@ -201,6 +203,7 @@ def cmd_cad(args: argparse.Namespace) -> int:
 
 
 def cmd_examples(args: argparse.Namespace) -> int:
+    """``strainwave examples``: list the presets, or print one (``--show NAME``)."""
     from .io.config import preset_names, preset_text
 
     if args.show:
@@ -215,6 +218,7 @@ def cmd_examples(args: argparse.Namespace) -> int:
 
 
 def cmd_verify(args: argparse.Namespace) -> int:
+    """``strainwave verify``: run the built-in verification cases."""
     from .verify import run_all
 
     results = run_all()
@@ -235,6 +239,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``strainwave`` command (usage errors raise, never exit)."""
     p = _Parser(
         prog="strainwave",
         description="Spatial circular-spline tooth profiles for cup-type strain wave gears.",

@@ -75,7 +75,24 @@ def build_manifest(
 ) -> dict[str, Any]:
     """The manifest of every regular file under ``out_dir`` except the manifest itself.
 
-    Paths are relative, with ``/`` separators, sorted.
+    Paths are relative, with ``/`` separators, sorted.  ``"format": "strainwave-manifest"``
+    is what marks a directory as a strainwave bundle (:mod:`strainwave.io.outdir`).
+
+    Parameters
+    ----------
+    out_dir : Path
+        The directory to list.
+    input_text : str
+        The design input exactly as read; its UTF-8 bytes are hashed.
+    input_name : str, optional
+        The design's name.
+    extra : dict, optional
+        More top-level fields.
+
+    Returns
+    -------
+    dict
+        The manifest, ready for :func:`json.dumps`.
     """
     files = []
     for p in sorted(out_dir.rglob("*"), key=lambda q: q.relative_to(out_dir).as_posix()):
@@ -107,7 +124,24 @@ def write_manifest(
     input_name: str | None = None,
     extra: dict[str, Any] | None = None,
 ) -> Path:
-    """Write ``out_dir/manifest.json`` (call it last: it lists the files present)."""
+    """Write ``out_dir/manifest.json`` (call it last: it lists the files present).
+
+    Parameters
+    ----------
+    out_dir : Path
+        The directory to list and write into.
+    input_text : str
+        The design input exactly as read.
+    input_name : str, optional
+        The design's name.
+    extra : dict, optional
+        More top-level fields.
+
+    Returns
+    -------
+    Path
+        The manifest written.
+    """
     data = build_manifest(out_dir, input_text=input_text, input_name=input_name, extra=extra)
     path = out_dir / MANIFEST_NAME
     path.write_text(
@@ -117,7 +151,19 @@ def write_manifest(
 
 
 def verify_manifest(out_dir: Path) -> list[str]:
-    """Differences between ``manifest.json`` and the files present (empty list: they agree)."""
+    """Differences between ``manifest.json`` and the files present (empty list: they agree).
+
+    Parameters
+    ----------
+    out_dir : Path
+        A directory holding a manifest.
+
+    Returns
+    -------
+    list of str
+        One line per difference: a file present but not listed (e.g. a user's file), listed
+        but missing, or with another size or SHA-256.
+    """
     data = json.loads((out_dir / MANIFEST_NAME).read_text(encoding="utf-8"))
     problems = []
     listed = {f["path"]: f for f in data["files"]}

@@ -45,15 +45,23 @@ def write_bundle(
 
     Parameters
     ----------
-    result : the design.
-    out_dir : results directory (created if needed); files already in it (e.g. results.json)
-        are listed in the manifest.
-    input_text : the input (TOML) that produced ``result``; stored in the manifest and report.
-    progress : optional ``(step, total, message)`` callback.
+    result : DesignResult
+        The design.
+    out_dir : Path
+        Results directory (created if needed); every file already in it (e.g. results.json,
+        input.toml, solids) is listed in the manifest.  The CLI calls this on the fresh
+        temporary directory of :class:`strainwave.io.outdir.OutputDir`, so the manifest lists
+        exactly the files of the run, never a user's file.
+    input_text : str
+        The input (TOML) that produced ``result``, exactly as read; stored in the manifest and
+        the report.
+    progress : callable, optional
+        ``(step, total, message)`` callback.
 
     Returns
     -------
-    The paths written, manifest last.
+    list of Path
+        The paths written, manifest last.
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
