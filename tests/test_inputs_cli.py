@@ -34,8 +34,8 @@ def with_line(section: str, line: str) -> str:
 
 
 BAD = [
-    ("gear", "module_mm = -0.5", r"gear\.module: got -0\.5 mm; valid range is \[0\.05, 10\] mm"),
-    ("gear", 'module_mm = "half"', r"gear\.module: must be a number, got str"),
+    ("gear", "module_mm = -0.5", r"gear\.module_mm: got -0\.5 mm; valid range is \[0\.05, 10\] mm"),
+    ("gear", 'module_mm = "half"', r"gear\.module_mm: must be a number, got str"),
     ("gear", "tooth_count_flexspline = 200.5", r"tooth_count_flexspline: must be an integer"),
     (
         "gear",
@@ -46,12 +46,20 @@ BAD = [
     ("gear", "pressure_angle_deg = 55", r"pressure_angle_deg: got 55.* \[10, 40\] deg"),
     ("gear", "profile_shift_flexspline = 9", r"profile_shift_flexspline: got 9"),
     ("gear", "neutral_radius_mm = 51.0", r"neutral_radius_mm: .*below the FS tooth root"),
-    ("gear", "flexspline_tip_radius_mm = 50.0", r"flexspline_tip_radius_mm: got 50\.0"),
+    (
+        "gear",
+        "flexspline_tip_radius_mm = 50.0",
+        r"flexspline_tip_radius_mm: got 50 mm; valid range is \(50\.825, 52\] mm",
+    ),
     ("gear", "modul_mm = 0.5", r"gear\.modul_mm: unknown key; did you mean 'module_mm'\?"),
     ("gear", "circular_spline_radii_follow_shift = 1", r"must be true or false"),
     ("wave_generator", 'shape = "ellipse"', r"wave_generator\.shape: got 'ellipse'; valid options"),
     ("wave_generator", "deformation_coefficient = 0", r"deformation_coefficient: got 0"),
-    ("wave_generator", "installation_angle_deg = 95", r"installation_angle_deg: got 95"),
+    (
+        "wave_generator",
+        "installation_angle_deg = 25",
+        r"installation_angle_deg: is used only with wave_generator\.shape = \"four_roller\"",
+    ),
     ("cup", "face_width_mm = 90", r"face_width_mm: .*shorter than the cup length 80"),
     ("cup", "section_count = 1", r"section_count: got 1; valid range is \[2, 101\]"),
     ("cup", "reference_section = 12", r"reference_section: got 12; valid range is \[1, 9\]"),

@@ -13,22 +13,32 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
-from .design import DesignResult, SectionResult, design  # noqa: E402
-from .errors import (  # noqa: E402
+from .design import DesignResult, SectionResult, design
+from .errors import (
     ConvergenceError,
     DesignError,
     GeometryError,
     InputError,
     StrainwaveError,
 )
-from .io.config import load_config, load_preset, loads_config  # noqa: E402
-from .params import (  # noqa: E402
+from .params import (
     AnalysisParams,
     CupParams,
     DesignParams,
     GearParams,
     WaveGeneratorParams,
 )
+
+
+def __getattr__(name: str) -> object:
+    # the TOML loader is an adapter: loaded on first use, so that ``import strainwave`` stays
+    # the numerical core (numpy, scipy) only
+    if name in ("load_config", "load_preset", "loads_config"):
+        from .io import config
+
+        return getattr(config, name)
+    raise AttributeError(f"module 'strainwave' has no attribute {name!r}")
+
 
 __all__ = [
     "__version__",

@@ -204,10 +204,10 @@ def cmd_cad(args: argparse.Namespace) -> int:
 
 def cmd_examples(args: argparse.Namespace) -> int:
     """``strainwave examples``: list the presets, or print one (``--show NAME``)."""
-    from .io.config import preset_names, preset_text
+    from .io.config import preset_names, preset_show, preset_text
 
     if args.show:
-        sys.stdout.write(preset_text(args.show))
+        sys.stdout.write(preset_show(args.show))
         return 0
     for name in preset_names():
         first = preset_text(name).splitlines()[0].lstrip("# ").strip()

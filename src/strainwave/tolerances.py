@@ -20,9 +20,6 @@ class Tolerances:
         Step of the phi grid on which sign changes of the meshing function are searched.
         0.25 deg is finer than the spacing of distinct branches seen in practice (>= 5 deg), so
         no pair of roots is hidden inside one step.
-    branch_gap : float, rad
-        Two roots at neighbouring flank parameters belong to the same envelope branch when their
-        phi differ by less than this.  0.5 deg: the main branch moves < 0.05 deg per sample.
     exact_kinematics_samples : int, 1
         Samples per revolution for the arc-length integral of the exact kinematics.  With a cubic
         spline the interpolation error is ~h^4 |f''''| / 384 < 1e-14 rad at 4096.
@@ -32,7 +29,6 @@ class Tolerances:
 
     meshing_root_xtol: float = 1e-14
     bracket_step: float = 0.25 * 3.141592653589793 / 180.0
-    branch_gap: float = 0.5 * 3.141592653589793 / 180.0
     exact_kinematics_samples: int = 4096
     newton_polish_steps: int = 3
 

@@ -19,7 +19,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ..conventions import FloatArray
-from ..errors import InputError
+from ..errors import parameter_error
 
 __all__ = ["DctaFlank"]
 
@@ -80,32 +80,35 @@ class DctaFlank:
             q = cen_a + rho_a * np.array([math.cos(om), math.sin(om)])
             return math.hypot(q[0], q[1] + rm)
 
-        k = "gear.dcta."
         b_top = math.pi / 2 - a
         if rad_f(b_top) <= root_radius:
-            raise InputError(
-                k + "tangent_length_coefficient",
+            raise parameter_error(
+                "gear.dcta",
+                "tangent_length_coefficient",
                 f"the common tangent ends at radius {rad_f(b_top):.4f} mm, below the root circle "
                 f"{root_radius:.4f} mm; shorten the tangent or reduce the dedendum",
             )
         if rad_f(0.0) > root_radius:
-            raise InputError(
-                k + "dedendum_arc_radius_coefficient",
+            raise parameter_error(
+                "gear.dcta",
+                "dedendum_arc_radius_coefficient",
                 f"the dedendum arc (radius {rho_f:.4f} mm) does not reach the root circle "
                 f"{root_radius:.4f} mm; increase rho_f* or reduce the dedendum coefficient",
             )
         beta_root = float(brentq(lambda x: rad_f(x) - root_radius, 0.0, b_top, xtol=1e-15))
         if rad_a(a) >= tip_radius:
-            raise InputError(
-                k + "tangent_length_coefficient",
+            raise parameter_error(
+                "gear.dcta",
+                "tangent_length_coefficient",
                 f"the common tangent ends at radius {rad_a(a):.4f} mm, above the tip circle "
                 f"{tip_radius:.4f} mm; shorten the tangent or increase the addendum",
             )
         oms = np.linspace(a, a + math.pi, 2001)
         rads = np.hypot(cen_a[0] + rho_a * np.cos(oms), cen_a[1] + rho_a * np.sin(oms) + rm)
         if rads.max() < tip_radius:
-            raise InputError(
-                k + "addendum_arc_radius_coefficient",
+            raise parameter_error(
+                "gear.dcta",
+                "addendum_arc_radius_coefficient",
                 f"the addendum arc (radius {rho_a:.4f} mm) does not reach the tip circle "
                 f"{tip_radius:.4f} mm; increase rho_a* or reduce the addendum",
             )
@@ -113,8 +116,9 @@ class DctaFlank:
         omega_tip = float(brentq(lambda x: rad_a(x) - tip_radius, a, hi, xtol=1e-15))
         tip = cen_a + rho_a * np.array([math.cos(omega_tip), math.sin(omega_tip)])
         if tip[0] <= 0:
-            raise InputError(
-                k + "addendum_arc_radius_coefficient",
+            raise parameter_error(
+                "gear.dcta",
+                "addendum_arc_radius_coefficient",
                 f"the two addendum arcs cross before the tip circle (tip half width "
                 f"{tip[0]:.4f} mm <= 0): the tooth is pointed; reduce the addendum or rho_a*",
             )
@@ -122,8 +126,9 @@ class DctaFlank:
         half_pitch = math.pi / z1
         ang_root = math.atan2(root[0], root[1] + rm)
         if ang_root >= half_pitch:
-            raise InputError(
-                k + "thickness_ratio",
+            raise parameter_error(
+                "gear.dcta",
+                "thickness_ratio",
                 f"the flanks of neighbouring teeth cross at the root (root half angle "
                 f"{math.degrees(ang_root):.3f} deg >= half pitch {math.degrees(half_pitch):.3f}"
                 " deg); reduce thickness_ratio or rho_f*",
@@ -217,8 +222,9 @@ class DctaFlank:
         r0 = float(self.polar(np.array(0.0))[0])
         r1 = float(self.polar(np.array(self.length))[0])
         if not r0 <= radius <= r1:
-            raise InputError(
-                "gear.flexspline_form_radius_mm",
+            raise parameter_error(
+                "gear",
+                "flexspline_form_radius",
                 f"got {radius:.4f} mm; the DCTA flank spans [{r0:.4f}, {r1:.4f}] mm",
             )
         return float(

@@ -31,23 +31,14 @@ def gear_radii(g: GearParams) -> dict[str, float]:
         }
     rf1 = (
         r1
-        - (
-            g.addendum_coefficient
-            + g.dedendum_clearance_coefficient
-            - g.profile_shift_flexspline
-        )
+        - (g.addendum_coefficient + g.dedendum_clearance_coefficient - g.profile_shift_flexspline)
         * m
     )
     ra1 = (
         g.flexspline_tip_radius
         if g.flexspline_tip_radius is not None
         else r1
-        + (
-            g.addendum_coefficient
-            + g.profile_shift_flexspline
-            - g.tip_reduction_coefficient
-        )
-        * m
+        + (g.addendum_coefficient + g.profile_shift_flexspline - g.tip_reduction_coefficient) * m
     )
     return {"r1": r1, "r2": r2, "rf1": rf1, "ra1": ra1}
 

@@ -1,16 +1,22 @@
 """TOML design files and presets -> :class:`~strainwave.params.DesignParams`.
 
-This is the one place where degrees become radians and micrometres become millimetres.
-Unknown keys are errors with a did-you-mean suggestion.
+The loader is generated from the field spec (:mod:`strainwave.params.spec`): every key it
+accepts, its type, unit conversion (degrees -> radians, micrometres -> millimetres, the only
+place this happens), which tooth form / shape / coning law it belongs to, and what is required.
+Strict: unknown keys (with a did-you-mean), keys the chosen tooth form / shape / coning law
+does not use, wrong types (``81.0`` where an integer is required is refused: write ``81``),
+strings or nested arrays in number arrays, NaN / inf anywhere, and missing required keys are
+all :class:`~strainwave.errors.InputError` naming the TOML key.
 """
 
 from __future__ import annotations
 
+import csv
 import difflib
+import io
+import json
 import math
 import tomllib
-from collections.abc import Callable
-from dataclasses import fields
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -23,7 +29,9 @@ from ..params import (
     DesignParams,
     GearParams,
     WaveGeneratorParams,
+    spec,
 )
+from ..params.spec import Field, fmt
 
 __all__ = [
     "load_config",
@@ -31,118 +39,114 @@ __all__ = [
     "load_preset",
     "preset_names",
     "preset_text",
+    "preset_dir",
     "params_from_dict",
+    "annotated_toml",
+    "read_measured_csv",
 ]
 
-Conv = Callable[[Any], Any]
+#: selector keys: the choices that decide which other keys a design uses
+SELECTORS = ("gear.tooth_profile", "wave_generator.shape", "cup.coning")
+_EXAMPLE_HINT = "start from a preset: strainwave examples --show seed-L80 > my.toml"
 
 
-def _deg(v: Any) -> Any:
-    return math.radians(v) if isinstance(v, int | float) and not isinstance(v, bool) else v
-
-
-def _um(v: Any) -> Any:
-    return v * 1e-3 if isinstance(v, int | float) and not isinstance(v, bool) else v
-
-
-def _same(v: Any) -> Any:
-    return v
-
-
-# TOML key -> (params field, converter)
-_GEAR: dict[str, tuple[str, Conv]] = {
-    "tooth_count_flexspline": ("tooth_count_flexspline", _same),
-    "tooth_count_circular_spline": ("tooth_count_circular_spline", _same),
-    "module_mm": ("module", _same),
-    "pressure_angle_deg": ("pressure_angle", _deg),
-    "profile_shift_flexspline": ("profile_shift_flexspline", _same),
-    "addendum_coefficient": ("addendum_coefficient", _same),
-    "dedendum_clearance_coefficient": ("dedendum_clearance_coefficient", _same),
-    "flexspline_tip_radius_mm": ("flexspline_tip_radius", _same),
-    "tip_reduction_coefficient": ("tip_reduction_coefficient", _same),
-    "neutral_radius_mm": ("neutral_radius", _same),
-    "rim_thickness_mm": ("rim_thickness", _same),
-    "flexspline_form_radius_mm": ("flexspline_form_radius", _same),
-    "circular_spline_tip_radius_mm": ("circular_spline_tip_radius", _same),
-    "circular_spline_root_radius_mm": ("circular_spline_root_radius", _same),
-    "circular_spline_radii_follow_shift": ("circular_spline_radii_follow_shift", _same),
-    "wave_count": ("wave_count", _same),
-    "tooth_profile": ("tooth_profile", _same),
-    "dcta": ("dcta", _same),
-}
-_DCTA: dict[str, tuple[str, Conv]] = {
-    "pressure_angle_deg": ("pressure_angle", _deg),
-    "addendum_coefficient": ("addendum_coefficient", _same),
-    "dedendum_coefficient": ("dedendum_coefficient", _same),
-    "addendum_arc_radius_coefficient": ("addendum_arc_radius_coefficient", _same),
-    "dedendum_arc_radius_coefficient": ("dedendum_arc_radius_coefficient", _same),
-    "tangent_length_coefficient": ("tangent_length_coefficient", _same),
-    "thickness_ratio": ("thickness_ratio", _same),
-}
-_WG: dict[str, tuple[str, Conv]] = {
-    "shape": ("shape", _same),
-    "deformation_coefficient": ("deformation_coefficient", _same),
-    "installation_angle_deg": ("installation_angle", _deg),
-    "table": ("table", _same),
-    "bearing_thickness_mm": ("bearing_thickness", _same),
-    "wrap_angle_deg": ("wrap_angle", _deg),
-    "measured_file": ("measured_file", _same),
-}
-_CUP: dict[str, tuple[str, Conv]] = {
-    "cup_length_mm": ("cup_length", _same),
-    "face_width_mm": ("face_width", _same),
-    "section_count": ("section_count", _same),
-    "reference_section": ("reference_section", _same),
-    "coning": ("coning", _same),
-    "coning_table": ("coning_table", _same),
-    "coning_pivot_mm": ("coning_pivot", _same),
-    "circular_spline_outer_radius_mm": ("circular_spline_outer_radius", _same),
-}
-_AN: dict[str, tuple[str, Conv]] = {
-    "kinematics": ("kinematics", _same),
-    "fit_method": ("fit_method", _same),
-    "backlash_threshold_um": ("backlash_threshold", _um),
-    "backlash_step_deg": ("backlash_step", _deg),
-    "flank_samples": ("flank_samples", _same),
-    "planar_reference_section": ("planar_reference_section", _same),
-}
-_TOP = {"name", "notes", "gear", "wave_generator", "cup", "analysis"}
-
-
-def _unknown(path: str, key: str, valid: set[str] | dict) -> InputError:
-    names = sorted(valid)
-    close = difflib.get_close_matches(key, names, n=1, cutoff=0.6)
-    hint = f"; did you mean {close[0]!r}?" if close else f"; valid keys are {', '.join(names)}"
-    return InputError(f"{path}{key}", f"unknown key{hint}")
-
-
-def _section(
-    data: dict, name: str, spec: dict[str, tuple[str, Conv]], prefix: str = ""
-) -> dict[str, Any]:
-    raw = data.get(name, {})
-    if not isinstance(raw, dict):
-        raise InputError(
-            prefix + name, f"must be a table ([{prefix}{name}]), got {type(raw).__name__}"
-        )
-    out: dict[str, Any] = {}
-    for key, value in raw.items():
-        if key not in spec:
-            raise _unknown(f"{prefix}{name}.", key, spec)
-        field_name, conv = spec[key]
-        out[field_name] = conv(value)
+def _children(table: str) -> list[str]:
+    """Names of the sub-tables of ``table`` that hold fields of their own."""
+    out = []
+    for t in spec.tables():
+        parent, _, name = t.rpartition(".")
+        if t and parent == table and name not in out:
+            out.append(name)
     return out
 
 
-def _pairs(path: str, table: Any, keys: tuple[str, str]) -> tuple[tuple, tuple]:
-    if not isinstance(table, dict):
-        raise InputError(path, f"must be a table with keys {keys[0]!r} and {keys[1]!r}")
-    for k in table:
-        if k not in keys:
-            raise _unknown(path + ".", k, set(keys))
-    a, b = table.get(keys[0]), table.get(keys[1])
-    if not isinstance(a, list) or not isinstance(b, list):
-        raise InputError(path, f"{keys[0]!r} and {keys[1]!r} must both be arrays of numbers")
-    return tuple(a), tuple(b)
+def _unknown(key: str, valid: list[str]) -> InputError:
+    name = key.rpartition(".")[2]
+    close = difflib.get_close_matches(name, valid, n=1, cutoff=0.6)
+    hint = f"; did you mean {close[0]!r}?" if close else f"; valid keys are {', '.join(valid)}"
+    return InputError(key, f"unknown key{hint}")
+
+
+def _walk(data: dict[str, Any], table: str, given: dict[str, Any]) -> None:
+    """Collect ``key path -> raw TOML value`` of every field given, rejecting unknown keys."""
+    own = {f.name: f for f in spec.fields() if f.table == table}
+    subs = _children(table)
+    prefix = f"{table}." if table else ""
+    for key, value in data.items():
+        path = prefix + key
+        if key in own:
+            given[path] = value
+        elif key in subs:
+            if not isinstance(value, dict):
+                raise InputError(
+                    path, f"must be a table ([{path}]), got {type(value).__name__} {value!r}"
+                )
+            _walk(value, path, given)
+        else:
+            raise _unknown(path, sorted([*own, *subs]))
+
+
+def _number(key: str, value: Any, integer: bool = False) -> float:
+    if isinstance(value, list):
+        raise InputError(key, "must be a number, got a nested array")
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise InputError(key, f"must be a number, got {type(value).__name__} {value!r}")
+    try:
+        v = float(value)
+    except OverflowError:
+        raise InputError(key, f"got an integer with {len(str(value))} digits; too large") from None
+    if not math.isfinite(v):
+        raise InputError(key, f"must be finite, got {fmt(v)}")
+    return v
+
+
+def _pairs(f: Field, value: Any) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    assert f.columns is not None
+    a_name, b_name = f.columns
+    if not isinstance(value, dict):
+        raise InputError(f, f"must be a table with arrays {a_name!r} and {b_name!r}")
+    for k in value:
+        if k not in f.columns:
+            raise _unknown(f"{f.key}.{k}", list(f.columns))
+    out = []
+    for name in f.columns:
+        arr = value.get(name)
+        if not isinstance(arr, list):
+            raise InputError(
+                f"{f.key}.{name}",
+                f"is required: an array of numbers ({a_name!r} and {b_name!r} of equal length)",
+            )
+        out.append(tuple(_number(f"{f.key}.{name}[{i}]", v) for i, v in enumerate(arr)))
+    return out[0], out[1]
+
+
+def _convert(f: Field, value: Any) -> Any:
+    """Type check a raw TOML value and convert it to internal units."""
+    if f.kind in ("int", "float"):
+        spec.check_number(f, value)
+        return f.to_internal(value)
+    if f.kind == "bool":
+        if not isinstance(value, bool):
+            raise InputError(f, f"must be true or false, got {value!r}")
+        return value
+    if f.kind in ("enum", "str", "file"):
+        if not isinstance(value, str):
+            raise InputError(f, f"must be a string, got {type(value).__name__} {value!r}")
+        return spec.check_field(f, value) if f.kind == "enum" else value
+    if f.kind == "str_list":
+        if not isinstance(value, list) or not all(isinstance(n, str) for n in value):
+            raise InputError(f, "must be an array of strings")
+        return tuple(value)
+    return value  # pairs: handled by the caller
+
+
+def _selection(given: dict[str, Any]) -> dict[str, str]:
+    sel = {}
+    for key in SELECTORS:
+        f = spec.field(key)
+        value = given.get(key, f.default)
+        sel[key] = spec.check_field(f, _convert(f, value)).value
+    return sel
 
 
 def params_from_dict(data: dict[str, Any], base_dir: Path | None = None) -> DesignParams:
@@ -150,56 +154,75 @@ def params_from_dict(data: dict[str, Any], base_dir: Path | None = None) -> Desi
 
     ``base_dir`` resolves relative file names (``wave_generator.measured_file``).
     """
-    for key in data:
-        if key not in _TOP:
-            raise _unknown("", key, _TOP)
-    gear = _section(data, "gear", _GEAR)
-    wg = _section(data, "wave_generator", _WG)
-    cup = _section(data, "cup", _CUP)
-    an = _section(data, "analysis", _AN)
-    if "table" in wg:
-        ang, val = _pairs("wave_generator.table", wg.pop("table"), ("phi_deg", "w_rel"))
-        wg["table_angles"] = tuple(_deg(a) for a in ang)
+    if not isinstance(data, dict):
+        raise InputError("design file", "must be a TOML document")
+    given: dict[str, Any] = {}
+    _walk(data, "", given)
+    missing = [f.key for f in spec.fields() if f.required and f.key not in given]
+    if missing:
+        where = "no [gear] table" if "gear" not in data else "the [gear] table is incomplete"
+        raise InputError(
+            "gear",
+            f"{where}: missing required keys {', '.join(missing)}; {_EXAMPLE_HINT}",
+        )
+    sel = _selection(given)
+    for key in given:
+        f = spec.field(key)
+        unmet = f.unmet(sel)
+        if unmet is not None:
+            selector, allowed = unmet
+            want = " or ".join(f'"{a}"' for a in allowed)
+            raise InputError(
+                f,
+                f"is used only with {selector} = {want}, but the design has "
+                f'{selector.rpartition(".")[2]} = "{sel[selector]}"; remove the key or change '
+                f"{selector}",
+            )
+    kw: dict[str, dict[str, Any]] = {
+        o: {} for o in ("", "gear", "gear.dcta", "wave_generator", "cup", "analysis")
+    }
+    for key, value in given.items():
+        f = spec.field(key)
+        if f.kind == "pairs":
+            continue
+        kw[f.owner][f.attr] = _convert(f, value)
+    wg, cup = kw["wave_generator"], kw["cup"]
+    if "wave_generator.table" in given:
+        ang, val = _pairs(spec.field("wave_generator.table"), given["wave_generator.table"])
+        wg["table_angles"] = tuple(math.radians(a) for a in ang)
         wg["table_values"] = val
-    if "dcta" in gear:
-        gear["dcta"] = DctaParams(**_section({"dcta": gear["dcta"]}, "dcta", _DCTA, prefix="gear."))
-    if "measured_file" in wg:
-        f = wg.pop("measured_file")
-        if not isinstance(f, str):
-            raise InputError("wave_generator.measured_file", "must be a file name (string)")
-        wg.update(read_measured_csv(Path(base_dir or ".") / f))
-    if "coning_table" in cup:
-        pos, w0 = _pairs("cup.coning_table", cup.pop("coning_table"), ("position_mm", "w0_mm"))
+    if "cup.coning_table" in given:
+        pos, w0 = _pairs(spec.field("cup.coning_table"), given["cup.coning_table"])
         cup["table_positions"], cup["table_w0"] = pos, w0
-    name = data.get("name", "design")
-    if not isinstance(name, str):
-        raise InputError("name", f"must be a string, got {type(name).__name__}")
-    notes = data.get("notes", [])
-    if not isinstance(notes, list) or not all(isinstance(n, str) for n in notes):
-        raise InputError("notes", "must be an array of strings")
-    for bool_key in ("circular_spline_radii_follow_shift",):
-        if bool_key in gear and not isinstance(gear[bool_key], bool):
-            raise InputError(f"gear.{bool_key}", f"must be true or false, got {gear[bool_key]!r}")
-    _check_fields(GearParams, gear)
+    if sel["wave_generator.shape"] == "measured":
+        f = spec.field("wave_generator.measured_file")
+        name = wg.pop("measured_file", None)
+        if name is None:
+            raise InputError(f, 'is required with shape = "measured" (a CSV file name)')
+        waves = int(kw["gear"].get("wave_count", spec.field("gear.wave_count").default))
+        wg.update(read_measured_csv(Path(base_dir or ".") / name, waves))
+    if sel["wave_generator.shape"] == "table" and "wave_generator.table" not in given:
+        raise InputError(
+            "wave_generator.table", 'is required with shape = "table" ([wave_generator.table])'
+        )
+    if sel["cup.coning"] == "table" and "cup.coning_table" not in given:
+        raise InputError("cup.coning_table", 'is required with coning = "table"')
+    gear = kw["gear"]
+    if kw["gear.dcta"] or sel["gear.tooth_profile"] == "dcta":
+        gear["dcta"] = DctaParams(**kw["gear.dcta"])
     return DesignParams(
         gear=GearParams(**gear),
         wave_generator=WaveGeneratorParams(**wg),
         cup=CupParams(**cup),
-        analysis=AnalysisParams(**an),
-        name=name,
-        notes=tuple(notes),
+        analysis=AnalysisParams(**kw["analysis"]),
+        **kw[""],
     )
-
-
-def _check_fields(cls: type, values: dict[str, Any]) -> None:
-    names = {f.name for f in fields(cls)}
-    for k in values:
-        if k not in names:  # pragma: no cover - the spec tables map onto fields
-            raise InputError(k, "internal: no such parameter")
 
 
 def loads_config(text: str, source: str = "<string>", base_dir: Path | None = None) -> DesignParams:
     """Parse and validate TOML text (``base_dir`` resolves relative file names)."""
+    if not isinstance(text, str):
+        raise InputError(source, f"must be text, got {type(text).__name__}")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -207,36 +230,50 @@ def loads_config(text: str, source: str = "<string>", base_dir: Path | None = No
     return params_from_dict(data, base_dir)
 
 
-def read_measured_csv(path: Path) -> dict[str, Any]:
+def read_measured_csv(path: Path, waves: int = 2) -> dict[str, Any]:
     """Measured WG data: CSV with a header ``position_mm,phi_deg,w_mm`` (any row order).
 
-    Every axial station must list the same angles (one wave period, [0, 360/waves) deg).
+    Every axial station must list the same angles, one wave period ``[0, 360/waves)`` deg, each
+    (station, angle) once; every value finite.
     """
-    import csv
-
-    key = "wave_generator.measured_file"
+    f = spec.field("wave_generator.measured_file")
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            rows = list(csv.DictReader(fh))
+        raw = Path(path).read_bytes()
     except OSError as exc:
-        raise InputError(key, f"cannot read {str(path)!r}: {exc.strerror}") from None
+        raise InputError(f, f"cannot read {str(path)!r}: {exc.strerror}") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise InputError(f, f"{Path(path).name}: not UTF-8 text") from None
+    rows = list(csv.DictReader(io.StringIO(text, newline="")))
     need = {"position_mm", "phi_deg", "w_mm"}
     if not rows or not need <= set(rows[0]):
-        raise InputError(key, f"{path.name}: needs the columns {sorted(need)}")
+        raise InputError(f, f"{Path(path).name}: needs the columns {sorted(need)}")
     table: dict[float, dict[float, float]] = {}
+    period = 360.0 / waves
     for i, row in enumerate(rows, start=2):
+        where = f"{Path(path).name} line {i}"
         try:
             p, a, w = (float(row[c]) for c in ("position_mm", "phi_deg", "w_mm"))
         except (TypeError, ValueError):
-            raise InputError(key, f"{path.name} line {i}: not a number") from None
-        table.setdefault(p, {})[a] = w
+            raise InputError(f, f"{where}: not a number") from None
+        if not all(math.isfinite(v) for v in (p, a, w)):
+            raise InputError(f, f"{where}: values must be finite, got {p}, {a}, {w}")
+        if not 0.0 <= a < period:
+            raise InputError(
+                f, f"{where}: phi_deg = {fmt(a)} is outside one wave period [0, {fmt(period)})"
+            )
+        if a in table.setdefault(p, {}):
+            raise InputError(f, f"{where}: station {fmt(p)} mm lists phi_deg = {fmt(a)} twice")
+        table[p][a] = w
     positions = sorted(table)
     angles = sorted(table[positions[0]])
     for p in positions:
         if sorted(table[p]) != angles:
             raise InputError(
-                key,
-                f"{path.name}: station {p:g} mm has other angles than station {positions[0]:g} mm",
+                f,
+                f"{Path(path).name}: station {fmt(p)} mm has other angles than station "
+                f"{fmt(positions[0])} mm",
             )
     return {
         "measured_positions": tuple(positions),
@@ -249,10 +286,19 @@ def load_config(path: str | Path) -> DesignParams:
     """Read and validate a TOML design file."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        raw = p.read_bytes()
     except OSError as exc:
-        raise InputError("CONFIG", f"cannot read {str(p)!r}: {exc.strerror}") from None
+        raise InputError(str(p), f"cannot read: {exc.strerror}") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise InputError(str(p), "not UTF-8 text") from None
     return loads_config(text, str(p), p.parent)
+
+
+def preset_dir() -> Path:
+    """The folder of the built-in presets (their data files resolve against it)."""
+    return Path(str(resources.files("strainwave") / "presets"))
 
 
 def preset_names() -> list[str]:
@@ -262,16 +308,92 @@ def preset_names() -> list[str]:
 
 
 def preset_text(name: str) -> str:
-    """TOML text of a preset (what ``strainwave examples --show NAME`` prints)."""
+    """TOML text of a preset file, as shipped."""
     names = preset_names()
     if name not in names:
         close = difflib.get_close_matches(name, names, n=1, cutoff=0.5)
         hint = f"did you mean {close[0]!r}?" if close else f"valid presets: {', '.join(names)}"
-        raise InputError("--example", f"unknown preset {name!r}; {hint}")
+        raise InputError("preset", f"unknown preset {name!r}; {hint}")
     return (resources.files("strainwave") / "presets" / f"{name}.toml").read_text(encoding="utf-8")
 
 
 def load_preset(name: str) -> DesignParams:
     """DesignParams of a built-in preset."""
-    base = Path(str(resources.files("strainwave") / "presets"))
-    return loads_config(preset_text(name), f"preset {name}", base)
+    return loads_config(preset_text(name), f"preset {name}", preset_dir())
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return json.dumps(value, ensure_ascii=False)
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    raise TypeError(type(value))  # pragma: no cover - the spec has no other kinds
+
+
+def _comment(f: Field) -> str:
+    parts = [f.unit] if f.unit else []
+    rng = f.range_text()
+    if rng:
+        parts.append(rng.replace(f" {f.unit}", "") if f.unit else rng)
+    head = ", ".join(parts)
+    return f"# {head + ': ' if head else ''}{f.doc}"
+
+
+def annotated_toml(data: dict[str, Any], header: str = "") -> str:
+    """A design file in canonical form, generated from the field spec.
+
+    Every key given in ``data`` (a parsed design file) is written with a comment stating its
+    unit, valid range and meaning; keys the design does not give but could (they apply to its
+    tooth form / shape / coning law) are listed commented out with their default.  Loading the
+    text gives the same :class:`DesignParams` as ``data`` (a test checks every preset).
+    """
+    given: dict[str, Any] = {}
+    _walk(data, "", given)
+    sel = _selection(given)
+    out = [header.rstrip()] if header.strip() else []
+    for table in spec.tables():
+        own = [f for f in spec.fields() if f.table == table and f.used_with(sel)]
+        plain = [f for f in own if f.kind != "pairs"]
+        if not own:
+            continue
+        if table:
+            out += ["", f"[{table}]"]
+        for f in plain:
+            if f.key in given:
+                value = given[f.key]
+                if f.kind == "str_list":
+                    lines = ",\n".join(f"  {_toml_value(v)}" for v in value)
+                    out.append(f"{f.name} = [\n{lines},\n]" if value else f"{f.name} = []")
+                    continue
+                out.append(f"{f.name} = {_toml_value(value)}  {_comment(f)}")
+            elif f.kind in ("int", "float", "bool", "enum") and f.default is not None:
+                if not f.required:
+                    out.append(f"# {f.name} = {_toml_value(f.default)}  {_comment(f)}")
+            elif f.default is None and f.kind in ("int", "float"):
+                out.append(f"# {f.name} = ...  {_comment(f)} (default: derived)")
+        for f in own:
+            if f.kind == "pairs" and f.key in given:
+                value = given[f.key]
+                out += ["", f"[{f.key}]  {_comment(f)}"]
+                assert f.columns is not None
+                for col in f.columns:
+                    out.append(f"{col} = {_toml_value(value.get(col, []))}")
+    return "\n".join(out).lstrip("\n") + "\n"
+
+
+def preset_show(name: str) -> str:
+    """What ``strainwave examples --show NAME`` prints: the preset in annotated canonical form,
+    after the preset's own leading comments."""
+    text = preset_text(name)
+    header = []
+    for line in text.splitlines():
+        if not line.startswith("#"):
+            break
+        header.append(line)
+    return annotated_toml(tomllib.loads(text), "\n".join(header))

@@ -22,7 +22,7 @@ from scipy.optimize import brentq
 from scipy.special import ellipe
 
 from ..conventions import FloatArray
-from ..errors import InputError
+from ..errors import parameter_error
 from .arclength import ArcLengthMap
 from .neutral_curve import CurveFrame, NeutralCurve
 from .shapes import ShapeFunction
@@ -50,15 +50,17 @@ class EllipticalCamCurve(NeutralCurve):
         a = neutral_radius + w0 - delta
         target = 2 * math.pi * (neutral_radius - delta)
         if a <= 0 or neutral_radius - delta <= 0:
-            raise InputError(
-                "wave_generator.bearing_thickness_mm",
+            raise parameter_error(
+                "wave_generator",
+                "bearing_thickness",
                 f"offset {delta:.3f} mm (bearing + half wall) leaves no cam inside r_m = "
                 f"{neutral_radius:.3f} mm",
             )
         self.a = a
         if not 4 * a < target < 2 * math.pi * a:
-            raise InputError(
-                "wave_generator.bearing_thickness_mm",
+            raise parameter_error(
+                "wave_generator",
+                "bearing_thickness",
                 f"no elliptical cam with major semi-axis {a:.3f} mm keeps the neutral line's "
                 f"length 2 pi r_m with an offset of {delta:.3f} mm (bearing + half wall); the "
                 "bearing is too thick for this deformation",
@@ -114,8 +116,9 @@ class TwoDiscShape(ShapeFunction):
 
         lo, hi = rm - 20 * w0, rm + w0 - 1e-9
         if mean(lo) * mean(hi) > 0:
-            raise InputError(
-                "wave_generator.wrap_angle_deg",
+            raise parameter_error(
+                "wave_generator",
+                "wrap_angle",
                 f"no inextensible two-disc shape wraps +-{math.degrees(wrap_angle):.1f} deg with "
                 f"w0 = {w0:.4f} mm; choose another wrap angle",
             )

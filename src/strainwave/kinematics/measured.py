@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from ..errors import InputError
+from ..errors import parameter_error
 from ..params import WaveGeneratorParams
 from .shapes import TableShape
 
@@ -20,7 +20,9 @@ __all__ = ["measured_w_at", "measured_shape", "measured_w0"]
 def measured_w_at(wg: WaveGeneratorParams, position: float | None) -> np.ndarray:
     """w (mm) at every measured angle, interpolated to ``position`` (mm from the diaphragm)."""
     if position is None:
-        raise InputError("wave_generator.measured_file", "measured data need a section position")
+        raise parameter_error(
+            "wave_generator", "measured_file", "measured data need a section position"
+        )
     pos = np.asarray(wg.measured_positions, dtype=float)
     w = np.asarray(wg.measured_w, dtype=float)
     if pos.size == 1:
@@ -45,8 +47,9 @@ def measured_w0(wg: WaveGeneratorParams, waves: int, position: float) -> float:
     spline = CubicSpline(np.append(ang, ang[0] + period), np.append(w, w[0]), bc_type="periodic")
     w0 = float(spline(0.0))
     if w0 <= 0:
-        raise InputError(
-            "wave_generator.measured_file",
+        raise parameter_error(
+            "wave_generator",
+            "measured_file",
             f"w(0) = {w0:.4f} mm at l = {position:.2f} mm: the major axis must bulge out",
         )
     return w0

@@ -14,7 +14,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from ..conventions import FloatArray
-from ..errors import InputError
+from ..errors import parameter_error
 from ..params import WaveGeneratorParams, WaveGeneratorShape
 
 __all__ = [
@@ -166,9 +166,10 @@ class TableShape(ShapeFunction):
         values = np.asarray(values, dtype=float)
         period = 2 * math.pi / waves
         if angles[0] < 0 or angles[-1] >= period:
-            raise InputError(
-                "wave_generator.table.phi_deg",
-                f"angles must lie in [0, {math.degrees(period):g}) deg (one wave "
+            raise parameter_error(
+                "wave_generator",
+                "table",
+                f"phi_deg: angles must lie in [0, {math.degrees(period):g}) deg (one wave "
                 f"period), got [{math.degrees(angles[0]):g}, {math.degrees(angles[-1]):g}]",
             )
         x = np.append(angles, angles[0] + period)
@@ -176,15 +177,17 @@ class TableShape(ShapeFunction):
         spline = CubicSpline(x, y, bc_type="periodic")
         f0 = float(spline(0.0))
         if f0 <= 0:
-            raise InputError(
-                "wave_generator.table.w_rel",
-                f"value at phi = 0 must be positive (the major axis), got {f0:g}",
+            raise parameter_error(
+                "wave_generator",
+                "table",
+                f"w_rel: value at phi = 0 must be positive (the major axis), got {f0:g}",
             )
         mean = float(spline.integrate(x[0], x[0] + period)) / period / f0
         if abs(mean) > 0.02:
-            raise InputError(
-                "wave_generator.table.w_rel",
-                f"mean of w/w0 over a period is {mean:.4f}; an inextensible neutral "
+            raise parameter_error(
+                "wave_generator",
+                "table",
+                f"w_rel: mean of w/w0 over a period is {mean:.4f}; an inextensible neutral "
                 "line needs a mean of 0 (|mean| <= 0.02); check the data",
             )
         y = (y / f0) - mean
@@ -213,6 +216,8 @@ def make_shape(wg: WaveGeneratorParams, waves: int) -> ShapeFunction:
         return Cos2Shape(waves=waves)
     if wg.shape is WaveGeneratorShape.FOUR_ROLLER:
         if waves != 2:
-            raise InputError("wave_generator.shape", "four_roller needs gear.wave_count = 2")
+            raise parameter_error(
+                "wave_generator", "shape", "four_roller needs gear.wave_count = 2"
+            )
         return FourRollerShape(beta=wg.installation_angle)
     return TableShape(np.asarray(wg.table_angles), np.asarray(wg.table_values), waves)
