@@ -406,11 +406,11 @@ def test_critical_defers_a_signal_to_its_end():
 _SLOW = textwrap.dedent(
     """
     import importlib, os, sys, time
-    phase, marker = sys.argv[1], sys.argv[2]
+    phase, marker, pause = sys.argv[1], sys.argv[2], float(sys.argv[3])
 
     def mark():
         open(marker, "w").close()
-        time.sleep(60)
+        time.sleep(pause)
 
     if phase == "design":
         mod = importlib.import_module("strainwave.design")
@@ -433,9 +433,36 @@ _SLOW = textwrap.dedent(
 
         m.write_manifest = slow_write
     from strainwave.cli import main
-    sys.exit(main(sys.argv[3:]))
+    sys.exit(main(sys.argv[4:]))
     """
 )
+
+
+def _signal_mid_run(tmp_path, out, sig, phase, pause=60.0, **popen):
+    """Run a design that pauses at ``phase``; send ``sig`` there; return (status, stderr)."""
+    marker = tmp_path / "marker"
+    cmd = [sys.executable, "-c", _SLOW, phase, str(marker), str(pause)]
+    proc = subprocess.Popen(
+        [*cmd, "design", *FAST, "--out", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        **popen,
+    )
+    try:
+        deadline = time.monotonic() + 60
+        while not marker.exists():
+            assert proc.poll() is None, proc.communicate()
+            assert time.monotonic() < deadline, "the run never reached the marker"
+            time.sleep(0.02)
+        assert leftovers(tmp_path) != []  # the new files were being written, in a temp dir
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return proc.returncode, err
 
 
 @pytest.mark.parametrize(
@@ -452,29 +479,27 @@ _SLOW = textwrap.dedent(
 def test_signal_mid_run_leaves_the_old_bundle_byte_identical(tmp_path, sig, phase):
     out = tmp_path / "res"
     before = _old_bundle_with_user_file(out)
-    marker = tmp_path / "marker"
-    proc = subprocess.Popen(
-        [sys.executable, "-c", _SLOW, phase, str(marker), "design", *FAST, "--out", str(out)],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        deadline = time.monotonic() + 60
-        while not marker.exists():
-            assert proc.poll() is None, proc.communicate()
-            assert time.monotonic() < deadline, "the run never reached the marker"
-            time.sleep(0.02)
-        assert leftovers(tmp_path) != []  # the new files were being written, in a temp dir
-        proc.send_signal(sig)
-        _, err = proc.communicate(timeout=30)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 128 + sig
+    status, err = _signal_mid_run(tmp_path, out, sig, phase)
+    assert status == 128 + sig
     assert err.strip() == f"strainwave: interrupted ({sig.name})"
     assert hashes(out) == before
+    assert leftovers(tmp_path, out) == []
+
+
+def test_an_ignored_sighup_stays_ignored(tmp_path):
+    """Under ``nohup`` (SIGHUP ignored) a hang-up must not stop the run."""
+    out = tmp_path / "res"
+    _old_bundle_with_user_file(out)
+
+    def ignore_hup():
+        signal.signal(signal.SIGHUP, signal.SIG_IGN)
+
+    status, err = _signal_mid_run(
+        tmp_path, out, signal.SIGHUP, "design", pause=1.0, preexec_fn=ignore_hup
+    )
+    assert status == 0, err
+    assert (out / "input.toml").read_bytes() == SEED_TEXT.encode()  # the new bundle
+    assert verify_manifest(out) == ["notes.txt: present but not in the manifest"]
     assert leftovers(tmp_path, out) == []
 
 

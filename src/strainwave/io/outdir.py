@@ -117,6 +117,7 @@ def _on_signal(signum: int, frame: FrameType | None) -> None:
 def handle_signals() -> Iterator[None]:
     """Raise :class:`Interrupted` on SIGINT, SIGTERM and SIGHUP while the block runs.
 
+    A signal that is ignored when the block starts stays ignored (``nohup`` keeps working).
     Outside the main thread (where Python cannot install handlers) this does nothing.  The
     previous handlers are restored on exit.
     """
@@ -124,9 +125,10 @@ def handle_signals() -> Iterator[None]:
         yield
         return
     old = {s: signal.getsignal(s) for s in _HANDLED}
+    old = {s: h for s, h in old.items() if h is not signal.SIG_IGN}
     _state["depth"], _state["pending"] = 0, 0
     try:
-        for s in _HANDLED:
+        for s in old:
             signal.signal(s, _on_signal)
         yield
     finally:
