@@ -610,6 +610,9 @@ def test_config_and_example_together(tmp_path, capsys, no_design):
     line = one_error_line(capsys.readouterr().err, "strainwave: error: ")
     assert "--example" in line and "not both" in line
     assert not out.exists() and leftovers(tmp_path) == []
+    assert main(["design", "--no-bundle", "--out", str(out)]) == 2  # neither
+    assert "CONFIG" in one_error_line(capsys.readouterr().err, "strainwave: error: ")
+    assert not out.exists() and leftovers(tmp_path) == []
 
 
 def test_outdir_module_has_no_cli_words():

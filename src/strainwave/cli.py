@@ -60,18 +60,23 @@ class _Input:
         self.text = data.decode("utf-8")
 
 
+def _check_source(args: argparse.Namespace) -> None:
+    """Exactly one of CONFIG and ``--example`` (checked before anything is touched)."""
+    if args.config is not None and getattr(args, "example", None):
+        raise _Usage(f"give either CONFIG ({args.config!r}) or --example {args.example}, not both")
+    if not args.config and not getattr(args, "example", None):
+        raise _Usage("give a CONFIG.toml file or --example NAME (see `strainwave examples`)")
+
+
 def _load(args: argparse.Namespace) -> _Input:
     """Read CONFIG (once) or the preset of ``--example``; parse and validate it."""
     from .io.config import load_preset, loads_config, preset_text
     from .io.source import read_source
 
-    if args.config is not None and getattr(args, "example", None):
-        raise _Usage(f"give either CONFIG ({args.config!r}) or --example {args.example}, not both")
+    _check_source(args)
     if getattr(args, "example", None):
         text = preset_text(args.example)
         return _Input(load_preset(args.example), text.encode("utf-8"))
-    if not args.config:
-        raise _Usage("give a CONFIG.toml file or --example NAME (see `strainwave examples`)")
     src = read_source(args.config)
     return _Input(loads_config(src.text, src.name, src.base_dir), src.data)
 
@@ -79,6 +84,7 @@ def _load(args: argparse.Namespace) -> _Input:
 @contextmanager
 def _output(args: argparse.Namespace) -> Iterator[OutputDir]:
     """Check ``--out`` (before any computation) and yield it opened; clean up on any exit."""
+    _check_source(args)
     out = OutputDir(args.out, force=args.force)
     with out:
         yield out
