@@ -169,29 +169,52 @@ def test_interference_planar_l50_positive(l50):
 @pytest.mark.parametrize("section", [3, 5, 7])
 def test_section_clearance_matches_core_backlash(l80, sector80, section):
     r = l80[1]
+    """The exact OCC distance between the FS and CS section edges of the solids against the
+    design's own backlash (results, not a recomputation).  At WG angle 0 tooth i has the
+    material angle 2 pi i / z1 = i * 0.9 deg, a multiple of the 0.05 deg backlash step, so the
+    teeth sit exactly on the result's phi grid."""
+    r = l80[1]
     sc = checks.section_clearance(r, sector80["fs"].shape, sector80["cs"].shape, section, TEETH)
+    idx = np.rint((sc.phi - r.phi[0]) / (r.phi[1] - r.phi[0])).astype(int)
+    np.testing.assert_allclose(r.phi[idx], sc.phi, atol=1e-12)
     for side in (1, -1):
-        core = checks.core_backlash(r, section, sc.phi, side)
-        # at WG angle 0 the teeth sit on the design's phi grid: the same numbers as the result
-        idx = np.rint((sc.phi + math.pi / 2) / (r.phi[1] - r.phi[0])).astype(int)
         grid = r.sections[section - 1].flanks[side].backlash[idx]
-        assert np.allclose(core, grid, atol=1e-9)
-        np.testing.assert_allclose(sc.clearance[side], np.maximum(core, 0.0), atol=5e-4)  # 0.5 um
+        assert np.all(np.isfinite(grid))  # the 11 teeth around the major axis are engaged
+        # 0.5 um: the B-spline flanks and the sampled section edges (docs/cad.md)
+        np.testing.assert_allclose(sc.clearance[side], np.maximum(grid, 0.0), atol=5e-4)
+
+
+def _ruled_theta_offset(r, section: int, side: int) -> float:
+    """r_b2 (theta2 on the straight line between the end sections - the section's own theta2),
+    mm: the backlash the ruled CS adds to the spatial one in ``section`` when every section
+    profile is an involute of the same base circle with the same tip and root radii (then the
+    ruled flank at a radius is the spatial one turned by that angle)."""
+    s1, sn, s = r.sections[0], r.sections[-1], r.sections[section - 1]
+    f = (s1.axial_position - s.axial_position) / (s1.axial_position - sn.axial_position)
+    line = (1 - f) * s1.profile.theta2(side) + f * sn.profile.theta2(side)
+    return s.profile.base_radius * (line - s.profile.theta2(side))
 
 
 @pytest.mark.parametrize("section", [3, 5, 7])
 def test_ruled_vs_spatial_profiles_and_solids_agree(l80, sector80, section):
     r = l80[1]
+    # the premise of the closed form: one base circle, equal tip / root radii in all sections
+    assert len({s.profile.base_radius for s in r.sections}) == 1
+    assert len({(s.profile.tip_radius, s.profile.root_radius) for s in r.sections}) == 1
     a = checks.section_clearance(r, sector80["fs"].shape, sector80["cs"].shape, section, TEETH)
     b = checks.section_clearance(r, sector80["fs"].shape, sector80["ruled"].shape, section, TEETH)
     for side in (1, -1):
         d = checks.ruled_backlash_difference(r, section, a.phi, side)
-        assert np.abs(d["spatial_check"]).max() < 5e-4
+        assert np.abs(d["spatial_check"]).max() < 1e-6  # the same kernel: polyline error only
         on_solids = b.clearance[side] - a.clearance[side]
         np.testing.assert_allclose(on_solids, d["difference"], atol=1e-4)
-    # section 5 (L = 80): what the models give (about 0.48 um, not the paper's 2.7 um)
-    if section == 5:
-        assert 0.3e-3 < float(np.median(d["difference"])) < 0.7e-3
+        # independent value from the section theta2 values alone (section 5: about 0.5 um, not
+        # the paper's 2.7 um); 0.01 um: the polyline interpolation of both flanks
+        expected = _ruled_theta_offset(r, section, side)
+        fin = np.isfinite(d["difference"])
+        assert fin.sum() >= K - 2
+        np.testing.assert_allclose(d["difference"][fin], expected, atol=1e-5)
+        assert expected > 0  # theta2(l) is concave: the chord lies above it
 
 
 def test_run_cad_writes_files_and_is_atomic(l80, tmp_path, monkeypatch):
@@ -224,8 +247,26 @@ def test_run_cad_writes_files_and_is_atomic(l80, tmp_path, monkeypatch):
 
 
 def test_run_cad_rejects_bad_options(l80, tmp_path):
+    """Bad CAD inputs are InputErrors naming the parameter (not a CLI option), before any
+    file is written; the CLI maps them to exit 2."""
+    from dataclasses import replace
+
+    from strainwave.cad.entry import run_cad_checked
+    from strainwave.errors import InputError
+
     p, r = l80
-    with pytest.raises(CadError, match="--teeth"):
-        run_cad(p, r, tmp_path, teeth=0)
-    with pytest.raises(CadError, match="outer radius"):
+    for bad in (0, -1, r.geometry.z1):
+        with pytest.raises(InputError, match=r"^teeth: ") as exc:
+            run_cad(p, r, tmp_path / "a", teeth=bad)
+        assert exc.value.parameter == "teeth" and "--" not in str(exc.value)
+    for bad in (math.nan, math.inf):
+        with pytest.raises(InputError, match=r"^wg_angle_deg: must be finite"):
+            run_cad_checked(p, r, tmp_path / "b", wg_angle_deg=bad)
+    with pytest.raises(InputError, match=r"^teeth: "):
+        run_cad_checked(p, r, tmp_path / "c", teeth=2.5)
+    low = replace(p, cup=replace(p.cup, circular_spline_outer_radius=52.0))
+    with pytest.raises(InputError, match=r"^cup\.circular_spline_outer_radius_mm: got 52 mm"):
+        run_cad_checked(low, r, tmp_path / "d", teeth=3)
+    with pytest.raises(InputError, match="outer radius"):
         solids.build_circular_spline(r, "spatial", teeth=3, outer_radius=52.0)
+    assert not any((tmp_path / d).exists() for d in "abcd")

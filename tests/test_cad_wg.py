@@ -164,13 +164,51 @@ def test_two_disc_touches_section1_bore(disc):
         assert np.abs(dev).max() < 5e-3
 
 
+def _cos2_cam_volume(p, r) -> float:
+    """Closed-form volume (mm^3) of the seed cam = the FS bore of first-order cos 2phi
+    kinematics, from the inputs alone.
+
+    Neutral curve: rho = r_m + w, psi = phi + v / r_m, w = w0 cos 2phi, v = -(w0/2) sin 2phi.
+    Its area 1/2 int rho^2 dpsi = pi r_m^2 - pi w0^2 / 2 exactly (the cos^3 term integrates to
+    0).  The bore is that curve moved inward by h = rf1 - r_m along the tooth-axis normal nu:
+    area = A - h int (n x dP) + pi h^2 with int (n x dP) = int (rho^2 psi' + w'^2) /
+    sqrt(rho^2 + w'^2) dphi = 2 pi r_m + pi w0^2 / r_m + O(w0^4 / r_m^3) (odd orders vanish).
+    So A_bore = pi (r_m - h)^2 - pi w0^2 (1/2 + h / r_m).  Straight coning: w0 = kappa m l /
+    l_ref, linear in z, so the volume over the face width b is b pi (r_m - h)^2 - pi (1/2 + h /
+    r_m) b (w_a^2 + w_a w_b + w_b^2) / 3 with w_a, w_b the end-section values.  The inputs are
+    read from the preset's TOML text, not from the design's objects."""
+    import tomllib
+
+    from strainwave.io.config import preset_text
+
+    t = tomllib.loads(preset_text(p.name))
+    gear, cup = t["gear"], t["cup"]
+    assert t["wave_generator"]["shape"] == "cos2" and cup["coning"] == "straight"
+    m, rm = gear["module_mm"], gear["neutral_radius_mm"]
+    z1 = gear["tooth_count_flexspline"]
+    x1, ha = gear["profile_shift_flexspline"], gear["addendum_coefficient"]
+    rf1 = m * (z1 / 2 + x1 - ha - gear["dedendum_clearance_coefficient"])
+    h = rf1 - rm
+    b, length = cup["face_width_mm"], cup["cup_length_mm"]
+    l_ref = length - b * (cup["reference_section"] - 1) / (cup["section_count"] - 1)
+    w0 = t["wave_generator"]["deformation_coefficient"] * m
+    wa, wb = w0 * (length - b) / l_ref, w0 * length / l_ref
+    # the premises, checked on the result: the per-section w0 and rf1 are these
+    assert r.sections[0].w0 == pytest.approx(wb, rel=1e-12)
+    assert r.sections[-1].w0 == pytest.approx(wa, rel=1e-12)
+    assert r.geometry.rf1 == pytest.approx(rf1, abs=1e-12)
+    mean_w2 = (wa**2 + wa * wb + wb**2) / 3  # of w0^2 over the face width, w0 linear in z
+    return b * math.pi * (rm - h) ** 2 - math.pi * (0.5 + h / rm) * b * mean_w2
+
+
 def test_cos2_keeps_cam_equal_to_bore():
-    _, r = _design("seed-L80")
+    p, r = _design("seed-L80")
     wg = solids.build_wave_generator(r)
     assert wg.meta["kind"] == "cam" and wg.meta["inset"] == 0.0
     chk = checks.check_solid(wg)
     assert chk.ok and chk.solids == 1
-    assert chk.volume == pytest.approx(65145.910, rel=1e-6)  # docs/cad.md
+    # measured 2e-9 (the neglected O(w0^4) term is ~1e-10 relative); the B-spline loft, 1e-7
+    assert chk.volume == pytest.approx(_cos2_cam_volume(p, r), rel=1e-7)
 
 
 def test_elliptical_cam_inset_by_bearing():
