@@ -22,6 +22,7 @@ from .analysis.meshing import (
     meshing_mask,
     meshing_measure,
     pairs_stats,
+    require_blank_outside_roots,
     require_working,
 )
 from .conjugate.cs_profile import conjugate_section, involute_cs_profile
@@ -192,6 +193,9 @@ def design(
             )
         )
         any_sp = np.maximum(any_sp, c_sp)
+    require_blank_outside_roots(
+        cup.circular_spline_outer_radius, [s.profile.root_radius for s in sections]
+    )
     zone = {
         "spatial": meshing_measure(masks["spatial"][1], step),
         "planar": meshing_measure(masks["planar"][1], step),

@@ -8,7 +8,8 @@ import math
 import numpy as np
 
 from ..conventions import FloatArray
-from ..errors import DesignError
+from ..errors import DesignError, parameter_error
+from ..params.spec import fmt
 from ..results import FlankAnalysis
 from .backlash import intervals_where
 
@@ -18,6 +19,7 @@ __all__ = [
     "require_working",
     "meshing_measure",
     "pairs_stats",
+    "require_blank_outside_roots",
 ]
 
 
@@ -92,3 +94,19 @@ def meshing_measure(masks: list[np.ndarray], step: float) -> float:
 
 def pairs_stats(counts: np.ndarray) -> dict[str, float]:
     return {"min": int(counts.min()), "max": int(counts.max()), "mean": float(counts.mean())}
+
+
+def require_blank_outside_roots(outer_radius: float | None, root_radii: list[float]) -> None:
+    """The CS ring blank (``cup.circular_spline_outer_radius_mm``) must enclose every CS root
+    circle; raise :class:`~strainwave.errors.InputError` otherwise (None: derived, always fine)."""
+    if outer_radius is None:
+        return
+    root = max(root_radii)
+    if not outer_radius > root:
+        k = int(np.argmax(root_radii)) + 1
+        raise parameter_error(
+            "cup",
+            "circular_spline_outer_radius",
+            f"got {fmt(outer_radius)} mm; it must exceed the largest CS root radius "
+            f"{root:.4f} mm (section {k}); e.g. set it to {math.ceil(root + 1.0)}",
+        )

@@ -1,25 +1,29 @@
 """The field spec: one declarative description of every design parameter.
 
-Each :class:`Field` says where the parameter lives in a design file (its TOML key path, in the
-unit the key's suffix names), which Python attribute of which ``...Params`` class holds it (in
-mm and radians), its type, default, valid range or choices and the reason for them, a one-line
-doc, and which tooth form / wave-generator shape / coning law it belongs to.  Everything that
-lists parameters is generated from this table: the validation of the ``...Params`` classes, the
-TOML loader (:mod:`strainwave.io.config`), ``strainwave examples --show``, the error messages
-and the parameter table of ``docs/formats.md`` (:func:`markdown_table`).
+The table itself is data, ``fields.toml`` beside this module (one ``[[field]]`` per TOML
+key); this module reads it once and gives it a typed interface.  Each :class:`Field` says
+where the parameter lives in a design file (its TOML key path, in the unit the key's suffix
+names), which attribute of which ``...Params`` class holds it (in mm and radians), its type,
+default, valid range or choices and the reason for them, a one-line doc, and which tooth form /
+wave-generator shape / coning law it belongs to.  Everything that lists parameters is
+generated from it: the validation of the ``...Params`` classes, the TOML loader
+(:mod:`strainwave.io.config`), ``strainwave examples --show``, the error messages and the
+parameter table of ``docs/formats.md`` (:func:`markdown_table`).
 
 >>> f = field("gear.module_mm")
 >>> f.attr, f.unit, f.lo, f.hi
 ('module', 'mm', 0.05, 10.0)
->>> [g.key for g in fields() if g.applies_to("wave_generator.shape", "four_roller")][:1]
-['wave_generator.installation_angle_deg']
+>>> [g.name for g in fields() if g.when == (("wave_generator.shape", ("four_roller",)),)]
+['installation_angle_deg']
 """
 
 from __future__ import annotations
 
 import math
+import tomllib
 from dataclasses import dataclass
 from enum import Enum
+from importlib import resources
 from typing import Any
 
 from ..enums import ConingLaw, FitMethod, Kinematics, ToothProfile, WaveGeneratorShape
@@ -165,528 +169,32 @@ def fmt(value: Any) -> str:
     return repr(value)
 
 
-_G, _D, _W, _C, _A = "gear", "gear.dcta", "wave_generator", "cup", "analysis"
-_Cond = tuple[tuple[str, tuple[str, ...]], ...]
-_INV: _Cond = (("gear.tooth_profile", ("involute",)),)
-_DCTA: _Cond = (("gear.tooth_profile", ("dcta",)),)
+_ENUMS: dict[str, type[Enum]] = {
+    e.__name__: e for e in (ConingLaw, FitMethod, Kinematics, ToothProfile, WaveGeneratorShape)
+}
 
 
-def _shape(*names: str) -> _Cond:
-    return (("wave_generator.shape", names),)
+def _load() -> tuple[Field, ...]:
+    """Read ``fields.toml`` (the declarative table shipped beside this module)."""
+    text = (resources.files("strainwave.params") / "fields.toml").read_text(encoding="utf-8")
+    out = []
+    for row in tomllib.loads(text)["field"]:
+        row = dict(row)
+        if row.pop("required", False):
+            row["default"] = REQUIRED
+        elif isinstance(row.get("default"), list):
+            row["default"] = tuple(row["default"])
+        if "choices" in row:
+            row["choices"] = _ENUMS[row["choices"]]
+        if "when" in row:
+            row["when"] = tuple((sel, tuple(values)) for sel, values in row["when"])
+        if "columns" in row:
+            row["columns"] = tuple(row["columns"])
+        out.append(Field(**row))
+    return tuple(out)
 
 
-_NOT_MEASURED = _shape("cos2", "four_roller", "table", "elliptical_cam", "two_disc")
-
-
-def _coning(name: str) -> _Cond:
-    return (("cup.coning", (name,)), *_NOT_MEASURED)
-
-
-_FIELDS: tuple[Field, ...] = (
-    Field(
-        "name",
-        "",
-        "name",
-        "str",
-        "design name (shown in the report and the outputs)",
-        default="design",
-    ),
-    Field(
-        "notes",
-        "",
-        "notes",
-        "str_list",
-        "notes on the inputs (inferred values, sources), shown in the report",
-        default=(),
-    ),
-    # [gear]
-    Field(
-        "gear.tooth_count_flexspline",
-        _G,
-        "tooth_count_flexspline",
-        "int",
-        "z1, teeth of the flexspline (external)",
-        default=REQUIRED,
-        lo=20,
-        hi=2000,
-        reason="strain wave gears have 50-400 teeth; the limits keep the sampling sane",
-    ),
-    Field(
-        "gear.tooth_count_circular_spline",
-        _G,
-        "tooth_count_circular_spline",
-        "int",
-        "z2, teeth of the circular spline (internal); z2 - z1 a positive multiple of wave_count",
-        default=REQUIRED,
-        lo=22,
-        hi=2100,
-        reason="z2 - z1 must be a positive multiple of the wave count",
-    ),
-    Field(
-        "gear.module_mm",
-        _G,
-        "module",
-        "float",
-        "m, module",
-        unit="mm",
-        default=REQUIRED,
-        lo=0.05,
-        hi=10.0,
-        reason="0.1-1 mm is usual for strain wave gears",
-    ),
-    Field(
-        "gear.pressure_angle_deg",
-        _G,
-        "pressure_angle",
-        "float",
-        "alpha0, standard pressure angle of the involutes (also sets the base circles)",
-        unit="deg",
-        default=20.0,
-        lo=10.0,
-        hi=40.0,
-    ),
-    Field(
-        "gear.profile_shift_flexspline",
-        _G,
-        "profile_shift_flexspline",
-        "float",
-        "x1, FS profile shift (standard convention s1 = m (pi/2 + 2 x1 tan alpha0))",
-        default=0.0,
-        lo=-2.0,
-        hi=6.0,
-        reason="larger shifts point the tooth",
-    ),
-    Field(
-        "gear.addendum_coefficient",
-        _G,
-        "addendum_coefficient",
-        "float",
-        "ha*, addendum coefficient of the involute teeth",
-        default=1.0,
-        lo=0.3,
-        hi=1.5,
-        when=_INV,
-    ),
-    Field(
-        "gear.dedendum_clearance_coefficient",
-        _G,
-        "dedendum_clearance_coefficient",
-        "float",
-        "c*, tip clearance coefficient (FS root rf1 = r1 - (ha* + c* - x1) m)",
-        default=0.35,
-        lo=0.0,
-        hi=1.0,
-    ),
-    Field(
-        "gear.flexspline_tip_radius_mm",
-        _G,
-        "flexspline_tip_radius",
-        "float",
-        "ra1, FS tip radius (default r1 + (ha* + x1 - tip_reduction_coefficient) m)",
-        unit="mm",
-        lo=0.0,
-        lo_open=True,
-        reason="above the FS root circle and not above the standard tip circle",
-    ),
-    Field(
-        "gear.tip_reduction_coefficient",
-        _G,
-        "tip_reduction_coefficient",
-        "float",
-        "k, FS tip reduction used when flexspline_tip_radius_mm is not given",
-        default=0.0,
-        lo=0.0,
-        hi=1.0,
-        when=_INV,
-    ),
-    Field(
-        "gear.neutral_radius_mm",
-        _G,
-        "neutral_radius",
-        "float",
-        "r_m, radius of the undeformed neutral line (default rf1 - rim_thickness/2, rim 1 m thick)",
-        unit="mm",
-        lo=0.0,
-        lo_open=True,
-        reason="the neutral line lies inside the rim, below the FS root circle",
-    ),
-    Field(
-        "gear.rim_thickness_mm",
-        _G,
-        "rim_thickness",
-        "float",
-        "FS wall thickness below the tooth root (used when neutral_radius_mm is not given)",
-        unit="mm",
-        lo=0.0,
-        lo_open=True,
-    ),
-    Field(
-        "gear.flexspline_form_radius_mm",
-        _G,
-        "flexspline_form_radius",
-        "float",
-        "lowest radius of the FS active flank (default rf1 + 0.2 m; DCTA rf1 + 0.02 m)",
-        unit="mm",
-        lo=0.0,
-        lo_open=True,
-        reason="the active flank starts above the root and the base circle",
-    ),
-    Field(
-        "gear.circular_spline_tip_radius_mm",
-        _G,
-        "circular_spline_tip_radius",
-        "float",
-        "ra2 of the reference section (default: standard relation with the fitted x2)",
-        unit="mm",
-        lo=0.0,
-        lo_open=True,
-        reason="the CS tip circle must lie outside the CS base circle",
-    ),
-    Field(
-        "gear.circular_spline_root_radius_mm",
-        _G,
-        "circular_spline_root_radius",
-        "float",
-        "rf2 of the reference section (default: standard relation with the fitted x2)",
-        unit="mm",
-        lo=0.0,
-        lo_open=True,
-        reason="the CS root circle lies outside its tip",
-    ),
-    Field(
-        "gear.circular_spline_radii_follow_shift",
-        _G,
-        "circular_spline_radii_follow_shift",
-        "bool",
-        "given CS radii move with x2 along the axis (false: the same in every section)",
-        default=True,
-        when=_INV,
-    ),
-    Field(
-        "gear.wave_count",
-        _G,
-        "wave_count",
-        "int",
-        "number of waves of the wave generator",
-        default=2,
-        lo=2,
-        hi=3,
-        reason="strainwave models double-wave (2) and triple-wave (3) drives",
-    ),
-    Field(
-        "gear.tooth_profile",
-        _G,
-        "tooth_profile",
-        "enum",
-        "FS tooth form",
-        default="involute",
-        choices=ToothProfile,
-    ),
-    # [gear.dcta]
-    Field(
-        "gear.dcta.pressure_angle_deg",
-        _D,
-        "pressure_angle",
-        "float",
-        "inclination of the common tangent from the tooth axis",
-        unit="deg",
-        default=20.0,
-        lo=5.0,
-        hi=40.0,
-        when=_DCTA,
-    ),
-    Field(
-        "gear.dcta.addendum_coefficient",
-        _D,
-        "addendum_coefficient",
-        "float",
-        "ha*, addendum of the DCTA tooth (x m)",
-        default=0.9,
-        lo=0.2,
-        hi=1.5,
-        when=_DCTA,
-    ),
-    Field(
-        "gear.dcta.dedendum_coefficient",
-        _D,
-        "dedendum_coefficient",
-        "float",
-        "hf*, dedendum of the DCTA tooth (x m)",
-        default=1.0,
-        lo=0.2,
-        hi=1.8,
-        when=_DCTA,
-    ),
-    Field(
-        "gear.dcta.addendum_arc_radius_coefficient",
-        _D,
-        "addendum_arc_radius_coefficient",
-        "float",
-        "rho_a*, convex addendum arc radius (x m)",
-        default=1.2,
-        lo=0.2,
-        hi=5.0,
-        when=_DCTA,
-    ),
-    Field(
-        "gear.dcta.dedendum_arc_radius_coefficient",
-        _D,
-        "dedendum_arc_radius_coefficient",
-        "float",
-        "rho_f*, concave dedendum arc radius (x m)",
-        default=1.3,
-        lo=0.2,
-        hi=5.0,
-        when=_DCTA,
-    ),
-    Field(
-        "gear.dcta.tangent_length_coefficient",
-        _D,
-        "tangent_length_coefficient",
-        "float",
-        "h_l*, length of the common tangent, centred on the pitch point (x m)",
-        default=0.3,
-        lo=0.0,
-        hi=2.0,
-        when=_DCTA,
-    ),
-    Field(
-        "gear.dcta.thickness_ratio",
-        _D,
-        "thickness_ratio",
-        "float",
-        "s / p, tooth thickness over the pitch at the pitch line",
-        default=0.5,
-        lo=0.3,
-        hi=0.7,
-        when=_DCTA,
-    ),
-    # [wave_generator]
-    Field(
-        "wave_generator.shape",
-        _W,
-        "shape",
-        "enum",
-        "shape of the radial displacement of the neutral line",
-        default="cos2",
-        choices=WaveGeneratorShape,
-    ),
-    Field(
-        "wave_generator.deformation_coefficient",
-        _W,
-        "deformation_coefficient",
-        "float",
-        "w0*, the major-axis displacement of the reference section is w0 = w0* m",
-        default=1.0,
-        lo=0.0,
-        hi=3.0,
-        lo_open=True,
-        reason="0.8-1.2 is usual",
-        when=_NOT_MEASURED,
-    ),
-    Field(
-        "wave_generator.installation_angle_deg",
-        _W,
-        "installation_angle",
-        "float",
-        "beta, four rollers at +-beta and 180 +- beta deg",
-        unit="deg",
-        default=30.0,
-        lo=0.0,
-        hi=90.0,
-        lo_open=True,
-        hi_open=True,
-        when=_shape("four_roller"),
-    ),
-    Field(
-        "wave_generator.table",
-        _W,
-        "table",
-        "pairs",
-        "user shape w/w0 over one wave period: phi_deg (increasing, >= 8) and w_rel",
-        when=_shape("table"),
-        columns=("phi_deg", "w_rel"),
-    ),
-    Field(
-        "wave_generator.bearing_thickness_mm",
-        _W,
-        "bearing_thickness",
-        "float",
-        "elliptical cam: radial thickness of the flexible bearing",
-        unit="mm",
-        default=2.0,
-        lo=0.0,
-        hi=50.0,
-        when=_shape("elliptical_cam"),
-    ),
-    Field(
-        "wave_generator.wrap_angle_deg",
-        _W,
-        "wrap_angle",
-        "float",
-        "two-disc cam: half angle over which the flexspline wraps each disc",
-        unit="deg",
-        default=30.0,
-        lo=5.0,
-        hi=60.0,
-        when=_shape("two_disc"),
-    ),
-    Field(
-        "wave_generator.measured_file",
-        _W,
-        "measured_file",
-        "file",
-        "CSV position_mm,phi_deg,w_mm of measured / FE displacements (relative to the design file)",
-        when=_shape("measured"),
-    ),
-    # [cup]
-    Field(
-        "cup.cup_length_mm",
-        _C,
-        "cup_length",
-        "float",
-        "L, cup length from the diaphragm to the open end",
-        unit="mm",
-        default=80.0,
-        lo=1.0,
-        hi=2000.0,
-    ),
-    Field(
-        "cup.face_width_mm",
-        _C,
-        "face_width",
-        "float",
-        "b, axial extent of the teeth (shorter than the cup)",
-        unit="mm",
-        default=8.32,
-        lo=0.0,
-        lo_open=True,
-    ),
-    Field(
-        "cup.section_count",
-        _C,
-        "section_count",
-        "int",
-        "N transverse sections, section 1 at the open end",
-        default=9,
-        lo=2,
-        hi=101,
-    ),
-    Field(
-        "cup.reference_section",
-        _C,
-        "reference_section",
-        "int",
-        "section with w0 = w0* m (default the middle one)",
-        lo=1,
-        hi=101,
-        reason="1 is the open end, section_count the diaphragm end",
-    ),
-    Field(
-        "cup.coning",
-        _C,
-        "coning",
-        "enum",
-        "how w0 varies along the axis",
-        default="straight",
-        choices=ConingLaw,
-        when=_NOT_MEASURED,
-    ),
-    Field(
-        "cup.coning_table",
-        _C,
-        "coning_table",
-        "pairs",
-        "w0 against the distance from the diaphragm: position_mm (increasing) and w0_mm",
-        when=_coning("table"),
-        columns=("position_mm", "w0_mm"),
-    ),
-    Field(
-        "cup.coning_pivot_mm",
-        _C,
-        "coning_pivot",
-        "float",
-        "distance from the diaphragm where the straight generatrix has w = 0",
-        unit="mm",
-        default=0.0,
-        when=_coning("straight"),
-        reason="the pivot must lie below the toothed length",
-    ),
-    Field(
-        "cup.circular_spline_outer_radius_mm",
-        _C,
-        "circular_spline_outer_radius",
-        "float",
-        "outer radius of the CS ring blank of the solids (default largest rf2 + 3 m)",
-        unit="mm",
-        lo=0.0,
-        hi=5000.0,
-        lo_open=True,
-    ),
-    # [analysis]
-    Field(
-        "analysis.kinematics",
-        _A,
-        "kinematics",
-        "enum",
-        "neutral-line kinematics model",
-        default="first_order",
-        choices=Kinematics,
-    ),
-    Field(
-        "analysis.fit_method",
-        _A,
-        "fit_method",
-        "enum",
-        "how the CS involute is fitted to the conjugate",
-        default="unilateral",
-        choices=FitMethod,
-        when=_INV,
-    ),
-    Field(
-        "analysis.backlash_threshold_um",
-        _A,
-        "backlash_threshold",
-        "float",
-        "|j| below this counts as meshing",
-        unit="um",
-        default=1.0,
-        lo=0.0,
-        hi=100.0,
-        lo_open=True,
-    ),
-    Field(
-        "analysis.backlash_step_deg",
-        _A,
-        "backlash_step",
-        "float",
-        "step of the wave-generator (material) angle grid of the backlash maps",
-        unit="deg",
-        default=0.05,
-        lo=0.001,
-        hi=1.0,
-    ),
-    Field(
-        "analysis.flank_samples",
-        _A,
-        "flank_samples",
-        "int",
-        "points on each FS flank for the envelope and the backlash",
-        default=81,
-        lo=16,
-        hi=2000,
-    ),
-    Field(
-        "analysis.planar_reference_section",
-        _A,
-        "planar_reference_section",
-        "int",
-        "section whose profile the planar comparison uses (default the cup's reference)",
-        lo=1,
-        hi=101,
-    ),
-)
-
+_FIELDS: tuple[Field, ...] = _load()
 _BY_KEY = {f.key: f for f in _FIELDS}
 _BY_ATTR = {(f.owner, f.attr): f for f in _FIELDS}
 
