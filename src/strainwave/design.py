@@ -17,6 +17,8 @@ from typing import Any
 import numpy as np
 
 from .analysis.backlash import backlash_curves, engaged_pairs
+from .analysis.budget import check_budget
+from .analysis.invariants import check_invariants
 from .analysis.meshing import (
     flank_analysis,
     meshing_mask,
@@ -58,14 +60,20 @@ def design(
     *,
     progress: Progress | None = None,
     tolerances: Tolerances = DEFAULT_TOLERANCES,
+    memory_limit_gb: float | None = None,
 ) -> DesignResult:
     """Compute the spatial CS design of ``params``.
 
     Raises
     ------
     DesignError
-        If a section has no conjugate contact, or the teeth cannot disengage / clear radially.
+        If a section has no conjugate contact, or the teeth cannot disengage / clear radially,
+        or a result violates a physics invariant (:mod:`strainwave.analysis.invariants`).
+    InputError
+        Before any work, if the estimated peak memory (:mod:`strainwave.analysis.budget`)
+        exceeds ``memory_limit_gb`` (default: ``STRAINWAVE_MEMORY_LIMIT_GB``, else 2 GB).
     """
+    check_budget(params, memory_limit_gb, tolerances)  # InputError before any work
     geom = params.gear.geometry
     an, cup = params.analysis, params.cup
     waves = geom.wave_count
@@ -206,7 +214,7 @@ def design(
     }
     if progress:
         progress(total_steps, total_steps, "done")
-    return DesignResult(
+    result = DesignResult(
         params=params,
         geometry=geom,
         phi=phi,
@@ -218,3 +226,5 @@ def design(
         engaged_pairs_planar=pairs_stats(np.max(pairs_pl_all, axis=0)),
         curves=curves,
     )
+    check_invariants(result)  # DesignError naming the section and the quantity
+    return result
