@@ -336,8 +336,9 @@ class OutputDir:
                 try:
                     self.tmp = self._sibling(TMP_TAG)
                 except OSError as exc:
+                    what = "write into" if self.exists else "create"
                     raise OutDirError(
-                        f"cannot write next to {self.given!r}: {exc.strerror or exc}"
+                        f"cannot {what} {self.given!r}: {exc.strerror or exc}"
                     ) from None
                 os.chmod(self.tmp, 0o777 & ~_umask())
         return self.tmp
