@@ -60,9 +60,7 @@ NON_INVOLUTE_BACKLASH_FACTOR = 4
 NON_INVOLUTE_ENVELOPE_FACTOR = 10
 
 
-def estimate(
-    params: DesignParams, tolerances: Tolerances = DEFAULT_TOLERANCES
-) -> tuple[int, int]:
+def estimate(params: DesignParams, tolerances: Tolerances = DEFAULT_TOLERANCES) -> tuple[int, int]:
     """``(points, bytes)``: the sample points a design evaluates and its estimated peak memory.
 
     ``points`` counts (position x flank sample) pairs over every section and both flanks
@@ -82,9 +80,7 @@ def estimate(
     envelope = n_env * n_grid
     swept = 0 if involute else n_phi * max(SWEPT_SAMPLES, SWEPT_RADII)
     points = sections * 2 * (backlash + envelope + swept)
-    peak = max(
-        BACKLASH_ARRAYS * backlash, ENVELOPE_ARRAYS * 2 * envelope, SWEPT_ARRAYS * swept
-    )
+    peak = max(BACKLASH_ARRAYS * backlash, ENVELOPE_ARRAYS * 2 * envelope, SWEPT_ARRAYS * swept)
     return int(points), int(BASE_BYTES + 8 * peak)
 
 

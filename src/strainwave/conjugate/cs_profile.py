@@ -23,7 +23,7 @@ from ..params import DesignParams
 from .envelope import EnvelopeResult
 from .swept import ConjugateProfile, swept_flank
 
-__all__ = ["involute_cs_profile", "conjugate_section"]
+__all__ = ["involute_cs_profile", "conjugate_section", "merge_nodes", "NODE_MERGE_TOL"]
 
 
 def involute_cs_profile(params: DesignParams, data: dict, x2_ref: float) -> CircularSplineProfile:
@@ -132,13 +132,12 @@ def conjugate_section(
             ex_eta, ex_ok = swept_flank(curve, full[side], geom.z1, geom.z2, extra, live)
             rr = np.concatenate([radii[out], er, extra[ex_ok]])
             ee = np.concatenate([etas[side][out], ea, ex_eta[ex_ok]])
-            order = np.argsort(rr)
-            rr, ee = rr[order], ee[order]
-            keep = np.concatenate([[True], np.diff(rr) > 1e-9])
-            nodes_r[side], nodes_e[side] = rr[keep], ee[keep]
+            nodes_r[side], nodes_e[side] = merge_nodes(rr, ee)
         else:
             nodes_r[side], nodes_e[side] = radii, etas[side]
-    common = np.unique(np.concatenate([nodes_r[1], nodes_r[-1]]))
+    # one node grid for both flanks: mirrored flanks give radii that agree only to rounding
+    # (3.6e-15 mm apart); merge them, or PCHIP sees slopes of rounding noise over such pairs
+    common, _ = merge_nodes(np.concatenate([nodes_r[1], nodes_r[-1]]))
     prof = ConjugateProfile(
         common,
         _pchip(nodes_r[1], nodes_e[1], common),
@@ -163,8 +162,37 @@ def conjugate_section(
             float(np.sqrt(np.mean(dev * dev))),
             float(e.radius[band][np.argmin(np.abs(dev))]) if band.any() else math.nan,
         )
-    e2 = geom.r2 * (prof.theta2(1) + prof.theta2(-1))
+    # the space width is the arc on the circle theta2 is read on (the pitch circle unless that
+    # lies outside the middle half of the flank, ConjugateProfile.reference_radius)
+    e2 = prof.reference_radius * (prof.theta2(1) + prof.theta2(-1))
     return {"env": env, "fit": fits, "e2": e2, "x2": geom.x2_from_space_width(e2), "profile": prof}
+
+
+NODE_MERGE_TOL = 1e-9
+"""mm: CS flank nodes closer than this are one node (rounding noise is ~1e-14 mm; the finest
+intended node spacing, the grading towards the top of the swept boundary, is ~1e-7 mm)."""
+
+
+def merge_nodes(
+    r: FloatArray, e: FloatArray | None = None, tol: float = NODE_MERGE_TOL
+) -> tuple[FloatArray, FloatArray]:
+    """Sort nodes by radius and merge every run of nodes spaced ``<= tol`` into its mean.
+
+    The result does not depend on the order of the input nor on rounding-level differences
+    between nearly coincident nodes (a cluster's mean moves by the size of the difference,
+    whereas keeping "the first" of two nodes picks a different one when they swap).
+    Returns ``(radii, values)``; ``values`` are the means of ``e`` per cluster (``radii`` again
+    if ``e`` is None).
+    """
+    r = np.asarray(r, dtype=float)
+    vals = r if e is None else np.asarray(e, dtype=float)
+    order = np.argsort(r, kind="stable")
+    rs, es = r[order], vals[order]
+    if rs.size == 0:
+        return rs, es
+    start = np.concatenate([[0], np.nonzero(np.diff(rs) > tol)[0] + 1])
+    count = np.diff(np.concatenate([start, [rs.size]]))
+    return np.add.reduceat(rs, start) / count, np.add.reduceat(es, start) / count
 
 
 def _pchip(x: FloatArray, y: FloatArray, at: FloatArray) -> FloatArray:

@@ -145,9 +145,25 @@ class ConjugateProfile:
         """eta(R) of the flank on ``side`` (rad)."""
         return np.asarray(self._spline(side)(np.asarray(radius, dtype=float)))
 
+    @property
+    def reference_radius(self) -> float:
+        """Radius (mm) of the circle on which theta2 and the space width are read.
+
+        The pitch circle r2 when it lies in the middle half of the flank's radial extent
+        ``[tip + h/4, root - h/4]`` (``h = root - tip``), otherwise the nearest end of that
+        middle half: always a circle where the CS flank exists, away from the tip corner and
+        the radial continuation at the root, and continuous in the inputs (docs/conventions.md,
+        "Space width of a non-involute CS").  Reading the PCHIP flank on the pitch circle when
+        that lies outside ``[tip, root]`` is an extrapolation (theta2 = -741713 deg for the
+        DCTA preset with x1 = 3).
+        """
+        h = self.root_radius - self.tip_radius
+        lo, hi = self.tip_radius + 0.25 * h, self.root_radius - 0.25 * h
+        return float(min(max(self.pitch_radius, lo), hi))
+
     def theta2(self, side: int) -> float:
-        """Half angle of the space on the pitch circle r2."""
-        return float(self.half_angle(np.array(self.pitch_radius), side))
+        """Half angle of the space on the reference circle (:attr:`reference_radius`)."""
+        return float(self.half_angle(np.array(self.reference_radius), side))
 
     @property
     def theta2_right(self) -> float:
