@@ -2,15 +2,21 @@
 
 All coordinates are in **mm in the CS frame** (:mod:`strainwave.conventions`): origin on the gear
 axis, +y along the symmetry line of CS space 0; a point at angle ``a`` and radius ``R`` is
-``(R sin a, R cos a)``.  The fitted profile of a section is the involute CS tooth space
+``(R sin a, R cos a)``.  The profile of a section is its CS tooth space
 ``[-eta_left(R), +eta_right(R)]`` for ``R`` in ``[tip_radius, root_radius]`` (an internal gear:
-the tip circle is the smaller one).
+the tip circle is the smaller one), whatever its kind: a fitted involute
+(:class:`~strainwave.analysis.backlash.CircularSplineProfile`) or the conjugate itself
+(:class:`~strainwave.conjugate.swept.ConjugateProfile`); the writers use only the
+:class:`~strainwave.analysis.backlash.CSProfile` protocol (``half_angle``, tip / root radii).
 
-Outlines are lists of vertices ``(x, y, bulge)``: involute flanks are sampled (straight chords
-between vertices; :func:`flank_chord_error` bounds the error), the tip and root arcs are exact
-circular arcs given by the DXF *bulge* of their start vertex (``bulge = tan(included / 4)``,
-positive counter-clockwise in the usual x-right / y-up view).  The DXF files hold exactly the
-vertices of the CSV files.
+Outlines are lists of vertices ``(x, y, bulge)``.  Flanks are sampled **adaptively**: chords are
+halved until no chord is farther than :data:`CHORD_TOLERANCE` (0.025 um) from the profile
+curve at any of :data:`CHORD_PROBES` points along it, so that the polyline lies within
+**0.05 um** of the profile everywhere (:func:`flank_chord_error` measures it; far below
+wire-EDM and CMM accuracy).  Vertices lie on the profile (to the 1e-9 mm of the CSV decimals).
+The tip and root arcs are exact circular arcs given by the DXF *bulge* of their start vertex
+(``bulge = tan(included / 4)``, positive counter-clockwise in the usual x-right / y-up view).
+The DXF files hold exactly the vertices of the CSV files.
 
 Layers
 ------
@@ -29,16 +35,24 @@ import contextlib
 import math
 from collections.abc import Iterator
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..analysis.backlash import CircularSplineProfile
-from ..design import SectionResult
+from ..analysis.backlash import CSProfile
+from ..conventions import FloatArray
+from ..results import SectionResult
 from .tables import fmt, write_csv
 
+if TYPE_CHECKING:
+    from ezdxf.document import Drawing
+
 __all__ = [
-    "FLANK_SAMPLES",
+    "CHORD_TOLERANCE",
+    "CHORD_ERROR_BOUND",
+    "CHORD_PROBES",
     "LAYERS",
+    "flank_radii",
     "space_vertices",
     "ring_vertices",
     "flank_chord_error",
@@ -49,9 +63,15 @@ __all__ = [
     "write_ring_dxf",
 ]
 
-FLANK_SAMPLES = 41
-"""Vertices per involute flank.  The chord error of the seed design is < 1e-5 mm (see
-:func:`flank_chord_error`), far below wire-EDM and CMM accuracy."""
+CHORD_TOLERANCE = 2.5e-5
+"""mm: the adaptive sampling halves every chord farther than this from the profile (0.025 um)."""
+CHORD_ERROR_BOUND = 5e-5
+"""mm: the stated bound of the distance polyline -> profile (0.05 um), twice the tolerance."""
+CHORD_PROBES = 15
+"""Points per chord at which the adaptive sampling measures the distance to the profile."""
+_START_CHORDS = 40
+"""Equal radial steps the adaptive sampling starts from (41 vertices per flank, as before)."""
+_MAX_LEVELS = 48
 
 LAYERS = {
     "CS_SPACE_FITTED": 5,  # ACI colours: blue
@@ -64,93 +84,145 @@ DECIMALS = 9
 """Decimals of mm in the CSV files (1 nm): the DXF/CSV agreement is far better than 1e-6 mm."""
 
 
-def _point(radius: np.ndarray, angle: np.ndarray) -> np.ndarray:
+def _point(radius: FloatArray, angle: FloatArray) -> FloatArray:
     return np.stack([radius * np.sin(angle), radius * np.cos(angle)], axis=-1)
 
 
-def _flank_radii(profile: CircularSplineProfile, samples: int) -> np.ndarray:
-    return np.linspace(profile.tip_radius, profile.root_radius, samples)
+def _flank_points(profile: CSProfile, side: int, r: FloatArray) -> FloatArray:
+    """Points of the ``side`` flank of space 0 at radii ``r`` (any shape), ``(..., 2)``."""
+    r = np.asarray(r, dtype=float)
+    return _point(r, side * np.asarray(profile.half_angle(r, side), dtype=float))
+
+
+def _chord_distances(
+    profile: CSProfile, side: int, r: FloatArray, probes: int
+) -> tuple[FloatArray, FloatArray]:
+    """Largest distance of the profile from each chord between consecutive radii ``r``,
+    measured at ``probes`` evenly spaced interior radii of each chord; and the chords' lengths."""
+    p = _flank_points(profile, side, r)
+    a, b = p[:-1], p[1:]
+    frac = np.arange(1, probes + 1) / (probes + 1)
+    rm = r[:-1, None] + (r[1:] - r[:-1])[:, None] * frac[None, :]
+    q = _flank_points(profile, side, rm)  # (k, probes, 2)
+    ab = b - a
+    length2 = np.einsum("ij,ij->i", ab, ab)
+    u = (
+        np.einsum("ipj,ij->ip", q - a[:, None, :], ab)
+        / np.where(length2 > 0, length2, 1.0)[:, None]
+    )
+    u = np.clip(u, 0.0, 1.0)
+    foot = a[:, None, :] + u[..., None] * ab[:, None, :]
+    d = np.hypot(*(q - foot).transpose(2, 0, 1))
+    return d.max(axis=1), np.sqrt(length2)
+
+
+def flank_radii(
+    profile: CSProfile, side: int, tol: float = CHORD_TOLERANCE, probes: int = CHORD_PROBES
+) -> FloatArray:
+    """Radii of the vertices of one flank, tip -> root, adaptive to chord error ``tol`` (mm).
+
+    Starts from equal radial steps and halves (in radius) every chord farther than ``tol`` from
+    the profile at any of ``probes`` points along it, until none is (at most
+    ``_MAX_LEVELS`` halvings of a chord).
+    """
+    ra, rf = float(profile.tip_radius), float(profile.root_radius)
+    r = np.linspace(ra, rf, _START_CHORDS + 1)
+    for _ in range(_MAX_LEVELS):
+        dist, _len = _chord_distances(profile, side, r, probes)
+        bad = np.nonzero(dist > tol)[0]
+        if bad.size == 0:
+            break
+        r = np.sort(np.concatenate([r, 0.5 * (r[bad] + r[bad + 1])]))
+    return r
+
+
+def _space_rows(profile: CSProfile, axis: float, tol: float) -> tuple[FloatArray, int]:
+    """Vertices (x, y) of one space: left flank tip -> root, right flank root -> tip."""
+    r_l = flank_radii(profile, -1, tol)
+    r_r = flank_radii(profile, 1, tol)
+    left = _point(r_l, axis - np.asarray(profile.half_angle(r_l, -1), dtype=float))
+    right = _point(r_r[::-1], axis + np.asarray(profile.half_angle(r_r[::-1], 1), dtype=float))
+    return np.vstack([left, right]), r_l.size
+
+
+def _arcs(profile: CSProfile) -> tuple[float, float]:
+    """Included angles (rad) of the space's root arc and tip arc."""
+    ra, rf = float(profile.tip_radius), float(profile.root_radius)
+    rr = np.array([ra, rf])
+    total = np.asarray(profile.half_angle(rr, 1), dtype=float) + np.asarray(
+        profile.half_angle(rr, -1), dtype=float
+    )
+    return float(total[1]), float(total[0])
 
 
 def space_vertices(
-    profile: CircularSplineProfile, axis: float = 0.0, samples: int = FLANK_SAMPLES
-) -> tuple[np.ndarray, list[str]]:
+    profile: CSProfile, axis: float = 0.0, tol: float = CHORD_TOLERANCE
+) -> tuple[FloatArray, list[str]]:
     """One closed tooth-space outline: ``(m, 3)`` rows (x, y, bulge) in mm and segment names.
 
     Order: left flank tip -> root, root arc (clockwise), right flank root -> tip, tip arc back to
     the start (counter-clockwise, closing the polyline).  ``axis`` is the space's symmetry line
-    (rad); ``segment[i]`` names the segment that *starts* at vertex i.
+    (rad); ``segment[i]`` names the segment that *starts* at vertex i.  Flank vertices are
+    placed adaptively (:func:`flank_radii`) so that every chord lies within ``2 tol`` of the
+    profile.
     """
-    r = _flank_radii(profile, samples)
-    a_left = axis - profile.half_angle(r, -1)
-    a_right = axis + profile.half_angle(r, 1)
-    left = _point(r, a_left)
-    right = _point(r[::-1], a_right[::-1])
-    root_arc = a_right[-1] - a_left[-1]
-    tip_arc = a_right[0] - a_left[0]
-    bulge = np.zeros(2 * samples)
-    bulge[samples - 1] = -math.tan(root_arc / 4.0)
+    xy, n_left = _space_rows(profile, axis, tol)
+    root_arc, tip_arc = _arcs(profile)
+    m = xy.shape[0]
+    bulge = np.zeros(m)
+    bulge[n_left - 1] = -math.tan(root_arc / 4.0)
     bulge[-1] = math.tan(tip_arc / 4.0)
     seg = (
-        ["left_flank"] * (samples - 1)
+        ["left_flank"] * (n_left - 1)
         + ["root_arc"]
-        + ["right_flank"] * (samples - 1)
+        + ["right_flank"] * (m - n_left - 1)
         + ["tip_arc"]
     )
-    return np.column_stack([np.vstack([left, right]), bulge]), seg
+    return np.column_stack([xy, bulge]), seg
 
 
 def ring_vertices(
-    profile: CircularSplineProfile, tooth_count: int, samples: int = FLANK_SAMPLES
-) -> tuple[np.ndarray, list[str]]:
+    profile: CSProfile, tooth_count: int, tol: float = CHORD_TOLERANCE
+) -> tuple[FloatArray, list[str]]:
     """The whole inner (toothed) outline of the CS ring, clockwise from space 0's left flank.
 
     Per space ``j`` (axis ``2 pi j / z2``): left flank tip -> root, root arc, right flank root ->
     tip, then the CS tooth's tip arc to the next space (both arcs clockwise, negative bulge).
-    Returns ``(z2 * 2 * samples, 3)`` rows (x, y, bulge) and segment names.
+    Returns ``(z2 * m, 3)`` rows (x, y, bulge), ``m`` the vertices of one space
+    (:func:`space_vertices`), and segment names.
     """
-    r = _flank_radii(profile, samples)
-    eta_l = profile.half_angle(r, -1)
-    eta_r = profile.half_angle(r, 1)
+    xy0, n_left = _space_rows(profile, 0.0, tol)
+    root_arc, tip_arc = _arcs(profile)
     pitch = 2 * math.pi / tooth_count
-    root_b = -math.tan((eta_r[-1] + eta_l[-1]) / 4.0)
-    tip_b = -math.tan((pitch - eta_r[0] - eta_l[0]) / 4.0)
+    m = xy0.shape[0]
+    b = np.zeros(m)
+    b[n_left - 1] = -math.tan(root_arc / 4.0)
+    b[-1] = -math.tan((pitch - tip_arc) / 4.0)
+    seg1 = ["left_flank"] * (n_left - 1) + ["root_arc"] + ["right_flank"] * (m - n_left - 1)
     rows, seg = [], []
     for j in range(tooth_count):
-        axis = pitch * j
-        left = _point(r, axis - eta_l)
-        right = _point(r[::-1], axis + eta_r[::-1])
-        b = np.zeros(2 * samples)
-        b[samples - 1] = root_b
-        b[-1] = tip_b
-        rows.append(np.column_stack([np.vstack([left, right]), b]))
-        seg += (
-            ["left_flank"] * (samples - 1)
-            + ["root_arc"]
-            + ["right_flank"] * (samples - 1)
-            + ["tip_arc"]
-        )
+        # rotate space 0 by the pitch: angle a -> a + 2 pi j / z2 (towards +x)
+        c, s_ = math.cos(pitch * j), math.sin(pitch * j)
+        x, y = xy0[:, 0], xy0[:, 1]
+        rows.append(np.column_stack([x * c + y * s_, -x * s_ + y * c, b]))
+        seg += seg1 + ["tip_arc"]
     return np.vstack(rows), seg
 
 
-def flank_chord_error(profile: CircularSplineProfile, samples: int = FLANK_SAMPLES) -> float:
-    """Largest distance (mm) between the sampled flank polyline and the exact involute.
+def flank_chord_error(profile: CSProfile, tol: float = CHORD_TOLERANCE, probes: int = 64) -> float:
+    """Largest distance (mm) between the sampled flank polylines and the profile curve.
 
-    Measured at the chord midpoints against the involute point at the mid radius (an upper
-    bound of the sagitta to within second order).
+    Measured at ``probes`` points along every chord of both flanks (independently of, and
+    denser than, the probes of the adaptive sampling).
     """
     worst = 0.0
     for side in (1, -1):
-        r = _flank_radii(profile, samples)
-        p = _point(r, side * profile.half_angle(r, side))
-        mid = 0.5 * (p[1:] + p[:-1])
-        rm = np.hypot(mid[:, 0], mid[:, 1])
-        exact = _point(rm, side * profile.half_angle(rm, side))
-        worst = max(worst, float(np.max(np.hypot(*(exact - mid).T))))
+        d, _ = _chord_distances(profile, side, flank_radii(profile, side, tol), probes)
+        worst = max(worst, float(d.max(initial=0.0)))
     return worst
 
 
-def _vertex_rows(v: np.ndarray, seg: list[str]) -> Iterator[list[str]]:
+def _vertex_rows(v: FloatArray, seg: list[str]) -> Iterator[list[str]]:
     for i, ((x, y, b), s) in enumerate(zip(v, seg, strict=True)):
         yield [
             str(i),
@@ -166,7 +238,7 @@ VERTEX_COLUMNS = ("vertex", "x_mm", "y_mm", "radius_mm", "bulge", "segment")
 
 
 def write_section_profile_csv(section: SectionResult, path: Path) -> Path:
-    """Fitted tooth-space outline of a section (the DXF polyline's vertices), space 0."""
+    """CS tooth-space outline of a section (the DXF polyline's vertices), space 0."""
     v, seg = space_vertices(section.profile)
     return write_csv(path, VERTEX_COLUMNS, _vertex_rows(v, seg))
 
@@ -196,7 +268,7 @@ def write_conjugate_csv(section: SectionResult, path: Path) -> Path:
     )
 
 
-def write_ring_csv(profile: CircularSplineProfile, tooth_count: int, path: Path) -> Path:
+def write_ring_csv(profile: CSProfile, tooth_count: int, path: Path) -> Path:
     """The CS ring outline's vertices (see :func:`ring_vertices`)."""
     v, seg = ring_vertices(profile, tooth_count)
     return write_csv(path, VERTEX_COLUMNS, _vertex_rows(v, seg))
@@ -215,7 +287,7 @@ def _fixed_metadata() -> Iterator[None]:
         ezdxf.options.write_fixed_meta_data_for_testing = old
 
 
-def _new_doc():
+def _new_doc() -> Drawing:
     import ezdxf
     from ezdxf import units
 
@@ -229,14 +301,14 @@ def _new_doc():
     return doc
 
 
-def _rounded(v: np.ndarray) -> list[tuple[float, float, float]]:
+def _rounded(v: FloatArray) -> list[tuple[float, float, float]]:
     """Vertices rounded to the CSV's decimals, so the DXF holds exactly the CSV values."""
     return [
         (round(float(x), DECIMALS), round(float(y), DECIMALS), round(float(b), 12)) for x, y, b in v
     ]
 
 
-def _save(doc, path: Path) -> Path:
+def _save(doc: Drawing, path: Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     with _fixed_metadata():
         doc.saveas(path)
@@ -244,7 +316,7 @@ def _save(doc, path: Path) -> Path:
 
 
 def write_section_dxf(section: SectionResult, path: Path, *, tooth_count: int) -> Path:
-    """DXF of one section: the fitted space (closed), conjugate points, reference arcs."""
+    """DXF of one section: the CS space (closed), conjugate points, reference arcs."""
     doc = _new_doc()
     msp = doc.modelspace()
     v, _ = space_vertices(section.profile)
@@ -277,7 +349,7 @@ def write_section_dxf(section: SectionResult, path: Path, *, tooth_count: int) -
     return _save(doc, path)
 
 
-def write_ring_dxf(profile: CircularSplineProfile, tooth_count: int, path: Path) -> Path:
+def write_ring_dxf(profile: CSProfile, tooth_count: int, path: Path) -> Path:
     """DXF of the whole CS ring's toothed outline (one closed LWPOLYLINE) and its circles."""
     doc = _new_doc()
     msp = doc.modelspace()
