@@ -18,8 +18,11 @@ flank at a time, so the peak is the largest *stage*, not the sum over sections:
   (``SWEPT_SAMPLES``), and the positions times the node radii.
 
 The work (``points``) is the sum of those sizes over sections and both flanks.  The constants
-were calibrated against the peak of ``tracemalloc`` / ``ru_maxrss`` on seed-L80 and
-dcta-100-102 at several settings (the estimate is within 0.8-1.3 of the measured peak).
+were calibrated against the peak ``ru_maxrss`` of a fresh process (and ``tracemalloc``):
+measured / estimated peak = 0.83 (seed-L80, 0.02 deg, 200 samples: 168 / 202 MB), 0.92
+(0.01 deg, 400: 415 / 450 MB), 0.96 (0.005 deg, 600: 1069 / 1109 MB), 0.76 (dcta-100-102,
+0.05 deg, 200: 280 / 367 MB) and 1.08 (dcta, 0.1 deg, 40: 264 / 244 MB).  The estimate counts
+every position of the grid as engaged, an upper bound of the backlash stage.
 """
 
 from __future__ import annotations
