@@ -6,6 +6,7 @@ Pure data: frozen dataclasses built by :func:`strainwave.design.design`.  Their 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -63,14 +64,41 @@ class SectionResult:
     radial_clearance: dict[str, float]
     engaged_pairs: dict[str, float]
     neutral_curve: dict[str, Any] = field(default_factory=dict)
+    #: envelope and fit statistics of a section read back from results.json (whose ``envelope``
+    #: and ``fit`` are then empty: the file carries the figures, not the sampled points)
+    summary: dict[str, Any] | None = None
 
     @property
     def theta2(self) -> float:
+        """Half angle of the CS space on the right flank at the pitch circle (rad)."""
         return self.profile.theta2_right
 
     @property
     def fit_max_deviation(self) -> float:
-        return max(f.max_deviation for f in self.fit.values())
+        """Largest |deviation| of the CS flank from the conjugate, both flanks (mm)."""
+        if self.fit:
+            return max(f.max_deviation for f in self.fit.values())
+        return float(self.summary["fit_max_deviation"]) if self.summary else math.nan
+
+    @property
+    def fit_rms_deviation(self) -> float:
+        """Larger RMS deviation of the two flanks from the conjugate (mm)."""
+        if self.fit:
+            return max(f.rms_deviation for f in self.fit.values())
+        return float(self.summary["fit_rms_deviation"]) if self.summary else math.nan
+
+    @property
+    def envelope_stats(self) -> dict[str, Any]:
+        """Envelope of the right flank: points, residual, iterations; success of both flanks."""
+        if self.envelope:
+            e = self.envelope[1]
+            return {
+                "points": int(e.t.size),
+                "residual": e.residual,
+                "iterations": e.iterations,
+                "success": e.success and self.envelope[-1].success,
+            }
+        return dict(self.summary["envelope"]) if self.summary else {}
 
 
 @dataclass(frozen=True)

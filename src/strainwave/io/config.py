@@ -41,6 +41,7 @@ __all__ = [
     "preset_text",
     "preset_dir",
     "params_from_dict",
+    "params_to_dict",
     "annotated_toml",
     "read_measured_csv",
 ]
@@ -185,7 +186,7 @@ def params_from_dict(data: dict[str, Any], base_dir: Path | None = None) -> Desi
         f = spec.field(key)
         if f.kind == "pairs":
             continue
-        kw[f.owner][f.attr] = _convert(f, value)
+        kw[f.owner][f.attr] = value if f.kind == "measured" else _convert(f, value)
     wg, cup = kw["wave_generator"], kw["cup"]
     if "wave_generator.table" in given:
         ang, val = _pairs(spec.field("wave_generator.table"), given["wave_generator.table"])
@@ -196,11 +197,18 @@ def params_from_dict(data: dict[str, Any], base_dir: Path | None = None) -> Desi
         cup["table_positions"], cup["table_w0"] = pos, w0
     if sel["wave_generator.shape"] == "measured":
         f = spec.field("wave_generator.measured_file")
-        name = wg.pop("measured_file", None)
-        if name is None:
-            raise InputError(f, 'is required with shape = "measured" (a CSV file name)')
+        name, inline = wg.pop("measured_file", None), wg.pop("measured_data", None)
         waves = int(kw["gear"].get("wave_count", spec.field("gear.wave_count").default))
-        wg.update(read_measured_csv(Path(base_dir or ".") / name, waves))
+        if name is not None and inline is not None:
+            raise InputError(f, "give either measured_file or measured_data, not both")
+        if inline is not None:
+            wg.update(_measured_inline(inline, waves))
+        elif name is None:
+            raise InputError(
+                f, 'is required with shape = "measured" (a CSV file name, or measured_data)'
+            )
+        else:
+            wg.update(read_measured_csv(Path(base_dir or ".") / name, waves))
     if sel["wave_generator.shape"] == "table" and "wave_generator.table" not in given:
         raise InputError(
             "wave_generator.table", 'is required with shape = "table" ([wave_generator.table])'
@@ -228,6 +236,114 @@ def loads_config(text: str, source: str = "<string>", base_dir: Path | None = No
     except tomllib.TOMLDecodeError as exc:
         raise InputError(source, f"not valid TOML: {exc}") from None
     return params_from_dict(data, base_dir)
+
+
+def _measured_inline(value: Any, waves: int) -> dict[str, Any]:
+    """``wave_generator.measured_data``: the measured table inline (the form params_to_dict
+    writes, so a design with measured data is one self-contained document)."""
+    key = "wave_generator.measured_data"
+    if not isinstance(value, dict) or set(value) != {"position_mm", "phi_deg", "w_mm"}:
+        raise InputError(key, "must be a table with the arrays position_mm, phi_deg and w_mm")
+    pos = [
+        _number(f"{key}.position_mm[{i}]", v)
+        for i, v in enumerate(_array(key, value, "position_mm"))
+    ]
+    ang = [_number(f"{key}.phi_deg[{i}]", v) for i, v in enumerate(_array(key, value, "phi_deg"))]
+    rows = _array(key, value, "w_mm")
+    period = 360.0 / waves
+    if any(b <= a for a, b in zip(pos, pos[1:], strict=False)):
+        raise InputError(f"{key}.position_mm", "stations must increase strictly")
+    if any(b <= a for a, b in zip(ang, ang[1:], strict=False)):
+        raise InputError(f"{key}.phi_deg", "angles must increase strictly")
+    if ang and not (0.0 <= ang[0] and ang[-1] < period):
+        raise InputError(
+            f"{key}.phi_deg", f"angles must lie in one wave period [0, {fmt(period)}) deg"
+        )
+    if len(rows) != len(pos):
+        raise InputError(f"{key}.w_mm", f"needs one row per station ({len(pos)}), got {len(rows)}")
+    w = []
+    for i, row in enumerate(rows):
+        if not isinstance(row, list) or len(row) != len(ang):
+            raise InputError(f"{key}.w_mm[{i}]", f"must be an array of {len(ang)} numbers")
+        w.append(tuple(_number(f"{key}.w_mm[{i}][{j}]", v) for j, v in enumerate(row)))
+    return {
+        "measured_positions": tuple(pos),
+        "measured_angles": tuple(math.radians(a) for a in ang),
+        "measured_w": tuple(w),
+    }
+
+
+def _array(key: str, table: dict[str, Any], name: str) -> list[Any]:
+    arr = table[name]
+    if not isinstance(arr, list):
+        raise InputError(f"{key}.{name}", "must be an array")
+    return arr
+
+
+def params_to_dict(params: DesignParams) -> dict[str, Any]:
+    """The design as a complete TOML-ready dict (TOML keys and units), generated from the spec.
+
+    The inverse of :func:`params_from_dict`: every key the design uses is written, defaults
+    included, measured data inline (``measured_data``), so the dict is a self-contained,
+    canonical description of the design (a sweep hashes it; results.json records it).
+    Degree and micrometre values are rounded to 15 significant digits, which converts back to
+    the same radians / millimetres bit for bit for every preset (a test checks it).
+    """
+    owners: dict[str, Any] = {
+        "": params,
+        "gear": params.gear,
+        "gear.dcta": params.gear.dcta,
+        "wave_generator": params.wave_generator,
+        "cup": params.cup,
+        "analysis": params.analysis,
+    }
+    sel = {
+        "gear.tooth_profile": params.gear.tooth_profile.value,
+        "wave_generator.shape": params.wave_generator.shape.value,
+        "cup.coning": params.cup.coning.value,
+    }
+    out: dict[str, Any] = {}
+    for f in spec.fields():
+        obj = owners[f.owner]
+        if obj is None or not f.used_with(sel) or f.kind == "file":
+            continue
+        if f.kind == "pairs":
+            a, b = (
+                (obj.table_angles, obj.table_values)
+                if f.key == "wave_generator.table"
+                else (obj.table_positions, obj.table_w0)
+            )
+            value: Any = {
+                f.columns[0]: [
+                    _round(math.degrees(x)) if f.key == "wave_generator.table" else x for x in a
+                ],
+                f.columns[1]: list(b),
+            }
+        elif f.kind == "measured":
+            value = {
+                "position_mm": list(obj.measured_positions),
+                "phi_deg": [_round(math.degrees(x)) for x in obj.measured_angles],
+                "w_mm": [list(r) for r in obj.measured_w],
+            }
+        else:
+            value = getattr(obj, f.attr)
+            if value is None:
+                continue
+            if f.kind == "enum":
+                value = value.value
+            elif f.kind == "str_list":
+                value = list(value)
+            elif f.unit in ("deg", "um"):
+                value = _round(f.to_toml(value))
+        node = out
+        for part in f.table.split(".") if f.table else []:
+            node = node.setdefault(part, {})
+        node[f.name] = value
+    return out
+
+
+def _round(x: float) -> float:
+    return float(f"{x:.15g}")
 
 
 def read_measured_csv(path: Path, waves: int = 2) -> dict[str, Any]:
@@ -359,7 +475,7 @@ def annotated_toml(data: dict[str, Any], header: str = "") -> str:
     out = [header.rstrip()] if header.strip() else []
     for table in spec.tables():
         own = [f for f in spec.fields() if f.table == table and f.used_with(sel)]
-        plain = [f for f in own if f.kind != "pairs"]
+        plain = [f for f in own if f.kind not in ("pairs", "measured")]
         if not own:
             continue
         if table:
@@ -378,12 +494,11 @@ def annotated_toml(data: dict[str, Any], header: str = "") -> str:
             elif f.default is None and f.kind in ("int", "float"):
                 out.append(f"# {f.name} = ...  {_comment(f)} (default: derived)")
         for f in own:
-            if f.kind == "pairs" and f.key in given:
+            if f.kind in ("pairs", "measured") and f.key in given:
                 value = given[f.key]
                 out += ["", f"[{f.key}]  {_comment(f)}"]
-                assert f.columns is not None
-                for col in f.columns:
-                    out.append(f"{col} = {_toml_value(value.get(col, []))}")
+                for col, arr in value.items():
+                    out.append(f"{col} = {_toml_value(arr)}")
     return "\n".join(out).lstrip("\n") + "\n"
 
 

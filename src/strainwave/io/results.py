@@ -11,10 +11,23 @@ import math
 from importlib import resources
 from typing import Any
 
-from .. import __version__
-from ..design import DesignResult, FlankAnalysis, SectionResult
+import numpy as np
 
-__all__ = ["result_to_dict", "dumps_result", "results_schema", "SCHEMA_VERSION"]
+from .. import __version__
+from ..analysis.backlash import CircularSplineProfile, CSProfile
+from ..conjugate.swept import ConjugateProfile
+from ..kinematics.section import section_curve
+from ..results import DesignResult, FlankAnalysis, PlanarResult, SectionResult
+from .config import params_from_dict, params_to_dict
+
+__all__ = [
+    "result_to_dict",
+    "result_from_dict",
+    "dumps_result",
+    "loads_result",
+    "results_schema",
+    "SCHEMA_VERSION",
+]
 
 SCHEMA_VERSION = 1
 
@@ -68,7 +81,7 @@ def _section(s: SectionResult) -> dict[str, Any]:
         "tip_radius_mm": round(s.profile.tip_radius, 6),
         "root_radius_mm": round(s.profile.root_radius, 6),
         "fit_max_deviation_um": _um(s.fit_max_deviation),
-        "fit_rms_deviation_um": _um(max(f.rms_deviation for f in s.fit.values())),
+        "fit_rms_deviation_um": _um(s.fit_rms_deviation),
         "conjugate_interval_deg": _iv(s.conjugate_interval[1]),
         "conjugate_interval_left_deg": _iv(s.conjugate_interval[-1]),
         **right,
@@ -76,12 +89,8 @@ def _section(s: SectionResult) -> dict[str, Any]:
         "engaged_pairs": s.engaged_pairs,
         "radial_clearance_mm": {k: round(v, 6) for k, v in s.radial_clearance.items()},
         "neutral_curve": _neutral(s.neutral_curve),
-        "envelope": {
-            "points": int(s.envelope[1].t.size),
-            "residual": s.envelope[1].residual,
-            "iterations": s.envelope[1].iterations,
-            "success": s.envelope[1].success and s.envelope[-1].success,
-        },
+        "envelope": s.envelope_stats,
+        **_profile_nodes(s.profile),
     }
 
 
@@ -99,6 +108,7 @@ def result_to_dict(r: DesignResult) -> dict[str, Any]:
             "flank": "section fields are the right flank (x > 0 side); left_flank mirrors",
             "x2": "standard convention e2 = m (pi/2 + 2 x2 tan a0)",
         },
+        "input": params_to_dict(p),
         "inputs": {
             "kinematics": p.analysis.kinematics.value,
             "fit_method": p.analysis.fit_method.value,
@@ -162,3 +172,151 @@ def results_schema() -> dict[str, Any]:
     """The JSON Schema of results.json."""
     text = (resources.files("strainwave") / "schema" / "results.schema.json").read_text("utf-8")
     return json.loads(text)
+
+
+def _r15(x: float) -> float:
+    return float(f"{x:.15g}")
+
+
+def _profile_nodes(prof: CSProfile) -> dict[str, Any]:
+    """The nodes of a conjugate (non-involute) CS profile, so that it can be rebuilt exactly
+    from results.json (an involute profile is rebuilt from theta2 and the radii)."""
+    if not isinstance(prof, ConjugateProfile):
+        return {}
+    return {
+        "profile_nodes": {
+            "radius_mm": [_r15(r) for r in prof.radii],
+            "half_angle_right_deg": [_r15(math.degrees(a)) for a in prof.eta_right],
+            "half_angle_left_deg": [_r15(math.degrees(a)) for a in prof.eta_left],
+        }
+    }
+
+
+def _rad(x: float | None) -> float:
+    return math.radians(x) if x is not None else math.nan
+
+
+def _mm(x: float | None) -> float:
+    return x * 1e-3 if x is not None else math.inf
+
+
+def _iv_back(iv: list[float] | None) -> tuple[float, float] | None:
+    return None if iv is None else (math.radians(iv[0]), math.radians(iv[1]))
+
+
+def _flank_back(side: int, d: dict[str, Any]) -> FlankAnalysis:
+    return FlankAnalysis(
+        side=side,
+        backlash=np.empty(0),
+        mesh_intervals=[_iv_back(i) for i in d["mesh_intervals_deg"]],  # type: ignore[misc]
+        interference_intervals=[_iv_back(i) for i in d["interference_intervals_deg"]],  # type: ignore[misc]
+        min_backlash=_mm(d["min_backlash_um"]),
+        min_backlash_phi=_rad(d["min_backlash_phi_deg"]),
+    )
+
+
+def _profile_back(d: dict[str, Any], geom: Any) -> CSProfile:
+    nodes = d.get("profile_nodes")
+    if nodes is not None:
+        return ConjugateProfile(
+            np.asarray(nodes["radius_mm"], dtype=float),
+            np.radians(np.asarray(nodes["half_angle_right_deg"], dtype=float)),
+            np.radians(np.asarray(nodes["half_angle_left_deg"], dtype=float)),
+            d["tip_radius_mm"],
+            d["root_radius_mm"],
+            geom.r2,
+            geom.pressure_angle,
+        )
+    return CircularSplineProfile(
+        math.radians(d["theta2_deg"]),
+        math.radians(d["theta2_left_deg"]),
+        d["tip_radius_mm"],
+        d["root_radius_mm"],
+        geom.rb2,
+        geom.pressure_angle,
+    )
+
+
+def result_from_dict(data: dict[str, Any]) -> DesignResult:
+    """A :class:`~strainwave.results.DesignResult` from its results.json dictionary.
+
+    The inverse of :func:`result_to_dict` (``result_to_dict(result_from_dict(d)) == d``): the
+    design input is rebuilt from ``data["input"]``, the neutral curves from it (cheap and
+    exact), the CS profiles from theta2 and the radii (involute) or their nodes (conjugate);
+    every reported figure is kept.  What results.json does not carry stays empty: the backlash
+    samples (``FlankAnalysis.backlash`` has length 0), the envelope points and the fit
+    residual arrays (``SectionResult.envelope`` / ``fit`` are ``{}``, their statistics are in
+    ``SectionResult.summary``).
+    """
+    if data.get("schema_version") != SCHEMA_VERSION:
+        raise ValueError(
+            f"results.json schema_version {data.get('schema_version')!r} is not {SCHEMA_VERSION}"
+        )
+    params = params_from_dict(data["input"])
+    geom = params.gear.geometry
+    sections = []
+    for d, pl in zip(data["sections"], data["planar"]["sections"], strict=True):
+        nc = d["neutral_curve"]
+        neutral = (
+            {
+                "max_displacement": nc["max_displacement_mm"],
+                "min_displacement": nc["min_displacement_mm"],
+                "inextensibility_error": nc["inextensibility_error"],
+                "mu_max": math.radians(nc["mu_max_deg"]),
+                "mu_phi": np.radians([a for a, _ in nc["mu_deg"]]),
+                "mu": np.radians([b for _, b in nc["mu_deg"]]),
+            }
+            if nc
+            else {}
+        )
+        sections.append(
+            SectionResult(
+                index=d["index"],
+                axial_position=d["axial_position_mm"],
+                w0=d["w0_mm"],
+                envelope={},
+                fit={},
+                profile=_profile_back(d, geom),
+                space_width=d["space_width_mm"],
+                x2=d["x2"],
+                conjugate_interval={
+                    1: _iv_back(d["conjugate_interval_deg"]),
+                    -1: _iv_back(d["conjugate_interval_left_deg"]),
+                },
+                flanks={1: _flank_back(1, d), -1: _flank_back(-1, d["left_flank"])},
+                planar_flanks={1: _flank_back(1, pl), -1: _flank_back(-1, pl["left_flank"])},
+                radial_clearance=dict(d["radial_clearance_mm"]),
+                engaged_pairs=dict(d["engaged_pairs"]),
+                neutral_curve=neutral,
+                summary={
+                    "fit_max_deviation": _mm(d["fit_max_deviation_um"]),
+                    "fit_rms_deviation": _mm(d["fit_rms_deviation_um"]),
+                    "envelope": dict(d["envelope"]),
+                },
+            )
+        )
+    pd = data["planar"]
+    ref = sections[pd["reference_section"] - 1]
+    planar = PlanarResult(pd["reference_section"], ref.profile, pd["space_width_mm"], pd["x2"])
+    an = params.analysis
+    half = math.pi / geom.wave_count
+    n_phi = int(round(2 * half / an.backlash_step))
+    phi = np.asarray(-half + np.arange(n_phi) * (2 * half / n_phi), dtype=np.float64)
+    curves = [section_curve(params, s.w0, position=s.axial_position) for s in sections]
+    return DesignResult(
+        params=params,
+        geometry=geom,
+        phi=phi,
+        sections=sections,
+        planar=planar,
+        meshing_zone={k: math.radians(v) for k, v in data["meshing_zone_deg"].items()},
+        meshing_zone_left={k: math.radians(v) for k, v in data["meshing_zone_left_deg"].items()},
+        engaged_pairs_spatial=dict(data["engaged_pairs"]["spatial"]),
+        engaged_pairs_planar=dict(data["engaged_pairs"]["planar"]),
+        curves=curves,
+    )
+
+
+def loads_result(text: str) -> DesignResult:
+    """:func:`result_from_dict` of results.json text."""
+    return result_from_dict(json.loads(text))
