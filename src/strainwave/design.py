@@ -16,28 +16,25 @@ from typing import Any
 
 import numpy as np
 
-from .analysis.backlash import backlash_curves, engaged_pairs
 from .analysis.budget import check_budget
 from .analysis.invariants import check_invariants
 from .analysis.meshing import (
-    flank_analysis,
     meshing_mask,
-    meshing_measure,
     pairs_stats,
     require_blank_outside_roots,
     require_working,
 )
-from .conjugate.cs_profile import conjugate_section, involute_cs_profile
-from .conjugate.envelope import EnvelopeResult, solve_envelopes
-from .conventions import FloatArray
-from .errors import DesignError
-from .fitting.involute_fit import FlankFit, fit_involute_flank
+from .analysis.section import SectionMeshing, analyse_section, meshing_zones, radial_clearance
+from .conjugate.section import attach_involute_profiles, flank_sampling, section_conjugate
 from .geometry.flanks import fs_flanks
-from .kinematics.coning import section_displacements
-from .kinematics.measured import measured_w0
 from .kinematics.neutral_curve import NeutralCurve
-from .kinematics.section import neutral_curve_report, section_curve
-from .params import DesignParams, WaveGeneratorShape
+from .kinematics.section import (
+    neutral_curve_report,
+    section_curve,
+    section_deformations,
+    wg_angle_grid,
+)
+from .params import DesignParams
 from .results import DesignResult, FlankAnalysis, PlanarResult, SectionResult
 from .tolerances import DEFAULT_TOLERANCES, Tolerances
 
@@ -74,117 +71,52 @@ def design(
         exceeds ``memory_limit_gb`` (default: ``STRAINWAVE_MEMORY_LIMIT_GB``, else 2 GB).
     """
     check_budget(params, memory_limit_gb, tolerances)  # InputError before any work
-    geom = params.gear.geometry
-    an, cup = params.analysis, params.cup
-    waves = geom.wave_count
-    w0_ref = params.wave_generator.deformation_coefficient * geom.module
-    positions = cup.axial_positions()
-    if params.wave_generator.shape is WaveGeneratorShape.MEASURED:
-        w0s = [measured_w0(params.wave_generator, geom.wave_count, p) for p in positions]
-    else:
-        w0s = section_displacements(cup, w0_ref)
-    half = math.pi / waves
-    n_phi = int(round(2 * half / an.backlash_step))
-    phi: FloatArray = np.asarray(-half + np.arange(n_phi) * (2 * half / n_phi), dtype=np.float64)
-    step = 2 * half / n_phi
-    active = fs_flanks(geom, geom.form_radius)
-    full = fs_flanks(geom, max(geom.rf1, geom.rb1 * (1 + 1e-12)))
-    # the conjugate CS of a non-involute tooth is built on a 10x denser envelope
-    t_active = active[1].samples(an.flank_samples * (1 if geom.is_involute else 10))
-    # a DCTA flank changes curvature at its joints: sample it 4x denser for the backlash
-    n_backlash = an.flank_samples if geom.is_involute else 4 * an.flank_samples
+    geom, an = params.gear.geometry, params.analysis
+    positions, w0s = section_deformations(params)
+    phi, step = wg_angle_grid(geom.wave_count, an.backlash_step)
+    sampling = flank_sampling(params)
     n = len(w0s)
-    total_steps = 2 * n
 
+    # 1. per section: the deformed neutral curve, the envelope and the CS flank
     curves: list[NeutralCurve] = []
     partial: list[dict[str, Any]] = []
     for k, w0 in enumerate(w0s):
         if progress:
-            progress(k, total_steps, f"section {k + 1}: envelope and fit")
-        curve = section_curve(params, w0, tolerances, positions[k])
-        curves.append(curve)
-        env: dict[int, EnvelopeResult] = {}
-        fits: dict[int, FlankFit] = {}
-        try:
-            envs = solve_envelopes(
-                curve,
-                [active[1], active[-1]],
-                t_active,
-                geom.z1,
-                geom.z2,
-                binding_base_radius=geom.rb2,
-                waves=waves,
-                tolerances=tolerances,
-            )
-        except DesignError as exc:
-            raise DesignError(f"section {k + 1} (w0 = {w0:.4f} mm): {exc}") from None
-        for side, e in zip((1, -1), envs, strict=True):
-            env[side] = e
-            if geom.is_involute:
-                fits[side] = fit_involute_flank(
-                    e.radius, e.angle * side, geom.pressure_angle, geom.rb2, an.fit_method
-                )
-        data: dict[str, Any]
-        if geom.is_involute:
-            e2 = geom.r2 * (fits[1].theta2 + fits[-1].theta2)
-            data = {"env": env, "fit": fits, "e2": e2, "x2": geom.x2_from_space_width(e2)}
-        else:
-            data = conjugate_section(params, curve, full, env, phi)
-        partial.append(data)
-    ref_cup = cup.reference_index
-    if geom.is_involute:
-        for data in partial:
-            data["profile"] = involute_cs_profile(params, data, partial[ref_cup]["x2"])
-
-    ref = (an.planar_reference_section or (cup.reference_index + 1)) - 1
+            progress(k, 2 * n, f"section {k + 1}: envelope and fit")
+        curves.append(section_curve(params, w0, tolerances, positions[k]))
+        label = f"section {k + 1} (w0 = {w0:.4f} mm)"
+        partial.append(section_conjugate(params, curves[k], sampling, phi, tolerances, label))
+    attach_involute_profiles(params, partial)
+    ref = (an.planar_reference_section or (params.cup.reference_index + 1)) - 1
     planar = PlanarResult(ref + 1, partial[ref]["profile"], partial[ref]["e2"], partial[ref]["x2"])
-    thr = an.backlash_threshold
+
+    # 2. per section: backlash maps against the spatial and the planar CS, and the checks
     offsets = np.arange(0.0, 2 * math.pi / geom.z1, step)
+    meshing: list[SectionMeshing] = []
     sections: list[SectionResult] = []
-    masks: dict[str, dict[int, list[np.ndarray]]] = {
-        "spatial": {1: [], -1: []},
-        "planar": {1: [], -1: []},
-    }
-    any_sp = np.zeros(offsets.size)
-    pairs_sp_all: list[np.ndarray] = []
-    pairs_pl_all: list[np.ndarray] = []
     for k, data in enumerate(partial):
         if progress:
-            progress(n + k, total_steps, f"section {k + 1}: backlash")
-        curve = curves[k]
+            progress(n + k, 2 * n, f"section {k + 1}: backlash")
         prof = data["profile"]
-        flanks: dict[int, FlankAnalysis] = {}
-        pflanks: dict[int, FlankAnalysis] = {}
-        conj: dict[int, tuple[float, float] | None] = {}
-        for side in (1, -1):
-            j = backlash_curves(
-                curve, full[side], phi, geom.z1, geom.z2, [prof, planar.profile], n_backlash
-            )
-            flanks[side] = flank_analysis(side, j[0], phi, thr)
-            pflanks[side] = flank_analysis(side, j[1], phi, thr)
-            masks["spatial"][side].append(meshing_mask(j[0], thr))
-            masks["planar"][side].append(meshing_mask(j[1], thr))
-            e = data["env"][side]
-            band = (e.radius >= prof.tip_radius) & (e.radius <= prof.root_radius)
-            conj[side] = (
-                (float(e.phi[band].min()), float(e.phi[band].max())) if band.any() else None
-            )
-        mesh_sp = masks["spatial"][1][-1] | masks["spatial"][-1][-1]
-        mesh_pl = masks["planar"][1][-1] | masks["planar"][-1][-1]
-        c_sp = engaged_pairs(mesh_sp, phi, geom.z1, waves, offsets)
-        c_pl = engaged_pairs(mesh_pl, phi, geom.z1, waves, offsets)
-        pairs_sp_all.append(c_sp)
-        pairs_pl_all.append(c_pl)
-        wmin, wmax = curve.radial_displacement_range()
-        rc = {
-            "tip_to_root_major_mm": prof.root_radius - (geom.ra1 + wmax),
-            "root_to_tip_major_mm": prof.tip_radius - (geom.rf1 + wmax),
-            "tip_to_tip_minor_mm": prof.tip_radius - (geom.ra1 + wmin),
-        }
-        require_working(k + 1, w0s[k], rc, conj)
+        m = analyse_section(
+            curves[k],
+            sampling.full,
+            data["env"],
+            prof,
+            planar.profile,
+            geom,
+            phi,
+            offsets,
+            sampling.n_backlash,
+            an.backlash_threshold,
+        )
+        wmin, wmax = curves[k].radial_displacement_range()
+        rc = radial_clearance(prof, geom, wmin, wmax)
+        require_working(k + 1, w0s[k], rc, m.conjugate_interval)
+        meshing.append(m)
         sections.append(
             SectionResult(
-                neutral_curve=neutral_curve_report(curve, wmin, wmax, waves),
+                neutral_curve=neutral_curve_report(curves[k], wmin, wmax, geom.wave_count),
                 index=k + 1,
                 axial_position=positions[k],
                 w0=w0s[k],
@@ -193,37 +125,30 @@ def design(
                 profile=prof,
                 space_width=data["e2"],
                 x2=data["x2"],
-                conjugate_interval=conj,
-                flanks=flanks,
-                planar_flanks=pflanks,
+                conjugate_interval=m.conjugate_interval,
+                flanks=m.flanks,
+                planar_flanks=m.planar_flanks,
                 radial_clearance=rc,
-                engaged_pairs=pairs_stats(c_sp),
+                engaged_pairs=pairs_stats(m.pairs_spatial),
             )
         )
-        any_sp = np.maximum(any_sp, c_sp)
     require_blank_outside_roots(
-        cup.circular_spline_outer_radius, [s.profile.root_radius for s in sections]
+        params.cup.circular_spline_outer_radius, [s.profile.root_radius for s in sections]
     )
-    zone = {
-        "spatial": meshing_measure(masks["spatial"][1], step),
-        "planar": meshing_measure(masks["planar"][1], step),
-    }
-    zone_l = {
-        "spatial": meshing_measure(masks["spatial"][-1], step),
-        "planar": meshing_measure(masks["planar"][-1], step),
-    }
+
+    # 3. over all sections: meshing zones and engaged pairs
     if progress:
-        progress(total_steps, total_steps, "done")
+        progress(2 * n, 2 * n, "done")
     result = DesignResult(
         params=params,
         geometry=geom,
         phi=phi,
         sections=sections,
         planar=planar,
-        meshing_zone=zone,
-        meshing_zone_left=zone_l,
-        engaged_pairs_spatial=pairs_stats(np.max(pairs_sp_all, axis=0)),
-        engaged_pairs_planar=pairs_stats(np.max(pairs_pl_all, axis=0)),
+        meshing_zone=meshing_zones(meshing, step, 1),
+        meshing_zone_left=meshing_zones(meshing, step, -1),
+        engaged_pairs_spatial=pairs_stats(np.max([m.pairs_spatial for m in meshing], axis=0)),
+        engaged_pairs_planar=pairs_stats(np.max([m.pairs_planar for m in meshing], axis=0)),
         curves=curves,
     )
     check_invariants(result)  # DesignError naming the section and the quantity

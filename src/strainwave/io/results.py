@@ -16,7 +16,7 @@ import numpy as np
 from .. import __version__
 from ..analysis.backlash import CircularSplineProfile, CSProfile
 from ..conjugate.swept import ConjugateProfile
-from ..kinematics.section import section_curve
+from ..kinematics.section import section_curve, wg_angle_grid
 from ..results import DesignResult, FlankAnalysis, PlanarResult, SectionResult
 from .config import params_from_dict, params_to_dict
 
@@ -298,10 +298,7 @@ def result_from_dict(data: dict[str, Any]) -> DesignResult:
     pd = data["planar"]
     ref = sections[pd["reference_section"] - 1]
     planar = PlanarResult(pd["reference_section"], ref.profile, pd["space_width_mm"], pd["x2"])
-    an = params.analysis
-    half = math.pi / geom.wave_count
-    n_phi = int(round(2 * half / an.backlash_step))
-    phi = np.asarray(-half + np.arange(n_phi) * (2 * half / n_phi), dtype=np.float64)
+    phi, _ = wg_angle_grid(geom.wave_count, params.analysis.backlash_step)
     curves = [section_curve(params, s.w0, position=s.axial_position) for s in sections]
     return DesignResult(
         params=params,

@@ -7,14 +7,16 @@ from typing import Any
 
 import numpy as np
 
+from ..conventions import FloatArray
 from ..params import DesignParams, Kinematics, WaveGeneratorShape
 from ..tolerances import DEFAULT_TOLERANCES, Tolerances
 from .cams import EllipticalCamCurve, TwoDiscShape
-from .measured import measured_shape
+from .coning import section_displacements
+from .measured import measured_shape, measured_w0
 from .neutral_curve import ExactCurve, FirstOrderCurve, NeutralCurve
 from .shapes import ShapeFunction, make_shape
 
-__all__ = ["section_curve", "neutral_curve_report"]
+__all__ = ["section_curve", "neutral_curve_report", "section_deformations", "wg_angle_grid"]
 
 
 def section_curve(
@@ -71,3 +73,23 @@ def neutral_curve_report(
         "mu_phi": phi,
         "mu": mu,
     }
+
+
+def section_deformations(params: DesignParams) -> tuple[list[float], list[float]]:
+    """Axial positions l_k (mm from the diaphragm, open end first) and major-axis displacements
+    w0_k (mm) of the sections: the coning law, or the measured stations."""
+    cup, wg = params.cup, params.wave_generator
+    positions = cup.axial_positions()
+    if wg.shape is WaveGeneratorShape.MEASURED:
+        return positions, [measured_w0(wg, params.gear.wave_count, p) for p in positions]
+    w0_ref = wg.deformation_coefficient * params.gear.module
+    return positions, section_displacements(cup, w0_ref)
+
+
+def wg_angle_grid(waves: int, step: float) -> tuple[FloatArray, float]:
+    """The material-angle grid of the backlash maps over one half-wave ``[-pi/waves, pi/waves)``
+    with a step close to ``step`` that divides the half-wave exactly; returns (phi, step)."""
+    half = math.pi / waves
+    n_phi = int(round(2 * half / step))
+    phi: FloatArray = np.asarray(-half + np.arange(n_phi) * (2 * half / n_phi), dtype=np.float64)
+    return phi, 2 * half / n_phi

@@ -1,0 +1,107 @@
+"""One section's conjugate step: the envelope of both FS flanks and the CS profile it gives.
+
+The CS profile choice lives here: an involute FS tooth gets a fitted involute CS flank
+(:func:`~strainwave.fitting.involute_fit.fit_involute_flank`, radii from
+:func:`~strainwave.conjugate.cs_profile.involute_cs_profile` once the reference section's shift
+is known); any other tooth gets the conjugate itself
+(:func:`~strainwave.conjugate.cs_profile.conjugate_section`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from ..conventions import FloatArray
+from ..errors import DesignError
+from ..fitting.involute_fit import FlankFit, fit_involute_flank
+from ..kinematics.neutral_curve import NeutralCurve
+from ..params import DesignParams
+from ..tolerances import Tolerances
+from .cs_profile import conjugate_section, involute_cs_profile
+from .envelope import EnvelopeResult, solve_envelopes
+
+__all__ = ["FlankSampling", "flank_sampling", "section_conjugate", "attach_involute_profiles"]
+
+
+@dataclass(frozen=True)
+class FlankSampling:
+    """The FS flanks and how densely each step samples them.
+
+    active : {side: flank} from the form radius to the tip (the envelope's flank).
+    full : {side: flank} from the root (or base) circle to the tip (the backlash's flank).
+    t_active : flank parameters of the envelope samples.
+    n_backlash : points per flank of the backlash maps.
+    """
+
+    active: dict[int, Any]
+    full: dict[int, Any]
+    t_active: FloatArray
+    n_backlash: int
+
+
+def flank_sampling(params: DesignParams) -> FlankSampling:
+    """The sampling of ``params.analysis`` applied to the FS flanks of ``params.gear``."""
+    from ..geometry.flanks import fs_flanks
+
+    geom, an = params.gear.geometry, params.analysis
+    active = fs_flanks(geom, geom.form_radius)
+    full = fs_flanks(geom, max(geom.rf1, geom.rb1 * (1 + 1e-12)))
+    # the conjugate CS of a non-involute tooth is built on a 10x denser envelope
+    t_active = active[1].samples(an.flank_samples * (1 if geom.is_involute else 10))
+    # a DCTA flank changes curvature at its joints: sample it 4x denser for the backlash
+    n_backlash = an.flank_samples if geom.is_involute else 4 * an.flank_samples
+    return FlankSampling(active, full, t_active, n_backlash)
+
+
+def section_conjugate(
+    params: DesignParams,
+    curve: NeutralCurve,
+    sampling: FlankSampling,
+    phi: FloatArray,
+    tolerances: Tolerances,
+    label: str,
+) -> dict[str, Any]:
+    """Envelope and CS flank of one section.
+
+    Returns a dict with ``env`` ({side: EnvelopeResult}), ``fit`` ({side: FlankFit}), ``e2``
+    (space width, mm), ``x2`` and, for a conjugate CS, ``profile``; an involute CS gets its
+    profile from :func:`attach_involute_profiles` once every section is fitted.
+    ``label`` names the section in errors.
+    """
+    geom, an = params.gear.geometry, params.analysis
+    active = sampling.active
+    try:
+        envs = solve_envelopes(
+            curve,
+            [active[1], active[-1]],
+            sampling.t_active,
+            geom.z1,
+            geom.z2,
+            binding_base_radius=geom.rb2,
+            waves=geom.wave_count,
+            tolerances=tolerances,
+        )
+    except DesignError as exc:
+        raise DesignError(f"{label}: {exc}") from None
+    env: dict[int, EnvelopeResult] = dict(zip((1, -1), envs, strict=True))
+    if not geom.is_involute:
+        return conjugate_section(params, curve, sampling.full, env, phi)
+    fits: dict[int, FlankFit] = {
+        side: fit_involute_flank(
+            e.radius, e.angle * side, geom.pressure_angle, geom.rb2, an.fit_method
+        )
+        for side, e in env.items()
+    }
+    e2 = geom.r2 * (fits[1].theta2 + fits[-1].theta2)
+    return {"env": env, "fit": fits, "e2": e2, "x2": geom.x2_from_space_width(e2)}
+
+
+def attach_involute_profiles(params: DesignParams, partial: list[dict[str, Any]]) -> None:
+    """Give every fitted involute section its CS profile (the radii follow the reference
+    section's shift, :func:`~strainwave.conjugate.cs_profile.involute_cs_profile`)."""
+    if not params.gear.geometry.is_involute:
+        return
+    x2_ref = partial[params.cup.reference_index]["x2"]
+    for data in partial:
+        data["profile"] = involute_cs_profile(params, data, x2_ref)
