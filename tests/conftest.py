@@ -1,7 +1,11 @@
-"""Session-wide design results, computed once per test run.
+"""Session-wide design results, computed once per test run, and the ``slow`` marks.
 
 ``preset_result(name)`` designs a preset once per session (the DCTA preset takes ~14 s);
 ``seed80`` / ``seed50`` / ``dcta`` are the common ones as fixtures.
+
+``pytest -m "not slow"`` (the default quick run, <= 60 s) leaves out the tests listed in
+:data:`SLOW_TESTS` below and every test marked ``slow`` in its module (the CAD test files, the
+second refinement of the convergence test).  ``scripts/test.sh`` (CI) runs all markers.
 """
 
 import functools
@@ -9,6 +13,25 @@ import functools
 import pytest
 
 from strainwave import design, load_preset
+
+#: Tests of other modules that take many seconds each (measured on the 2-core CI machine),
+#: marked ``slow`` here so that the quick run stays under a minute.  node id -> reason.
+SLOW_TESTS = {
+    ("test_inputs_cli.py", "test_verify_command"): "runs every verify case (~60 s)",
+    ("test_wave_generators_dcta.py", "test_dcta_envelope_brute_force_and_reciprocity"): (
+        "DCTA brute-force envelope sweep (~50 s)"
+    ),
+    ("test_output_safety.py", "test_full_bundle_keeps_user_files_and_drops_its_own_stale_files"): (
+        "writes two full bundles with every figure (~13 s)"
+    ),
+}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        key = (item.path.name, item.originalname)
+        if key in SLOW_TESTS:
+            item.add_marker(pytest.mark.slow(reason=SLOW_TESTS[key]))
 
 
 @functools.cache

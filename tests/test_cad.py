@@ -26,7 +26,7 @@ from strainwave.cad.profiles import (  # noqa: E402
 from strainwave.design import design  # noqa: E402
 from strainwave.io.config import load_preset  # noqa: E402
 
-pytestmark = pytest.mark.cad
+pytestmark = [pytest.mark.cad, pytest.mark.slow]  # minutes: CI runs them
 
 K = 11  # teeth of the meshing-sector models
 TEETH = np.arange(-(K // 2), K // 2 + 1)

@@ -18,7 +18,7 @@ from strainwave.cad import checks, solids  # noqa: E402
 from strainwave.design import design  # noqa: E402
 from strainwave.io.config import load_preset  # noqa: E402
 
-pytestmark = pytest.mark.cad
+pytestmark = [pytest.mark.cad, pytest.mark.slow]  # minutes: CI runs them
 K = 7
 
 

@@ -20,7 +20,7 @@ from strainwave.cad.profiles import bore_distance, bore_loop, bore_points  # noq
 from strainwave.conventions import rotate  # noqa: E402
 from strainwave.io.config import load_preset  # noqa: E402
 
-pytestmark = pytest.mark.cad
+pytestmark = [pytest.mark.cad, pytest.mark.slow]  # minutes: CI runs them
 
 
 def _design(name: str):
