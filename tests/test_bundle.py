@@ -218,6 +218,7 @@ def test_ring_dxf_is_one_closed_outline_matching_csv(bundle, seed80):
 # --- determinism ----------------------------------------------------------------------------
 
 
+@pytest.mark.slow  # writes a second full bundle (~5 s)
 def test_same_input_gives_byte_identical_files(bundle, seed80, tmp_path):
     again = tmp_path / "again"
     _write(seed80, again)
@@ -247,6 +248,7 @@ def test_checks_have_codes_and_statuses(seed80):
     assert "[1, 2, 3, 4]" in by["SW-PL-001"].message
 
 
+@pytest.mark.slow  # writes a full bundle with every figure (~5 s)
 def test_a_failing_figure_keeps_the_numerical_results(seed80, tmp_path, monkeypatch):
     import strainwave.plot as plot
 

@@ -41,7 +41,13 @@ def test_the_presets_cover_every_tooth_form_and_wave_generator():
     assert "seed-L80-measured" in names
 
 
-@pytest.mark.parametrize("name", preset_names())
+# DCTA takes ~14 s to design; the quick run designs it once already (its own tests)
+PRESETS = [
+    pytest.param(n, marks=pytest.mark.slow) if n.startswith("dcta") else n for n in preset_names()
+]
+
+
+@pytest.mark.parametrize("name", PRESETS)
 def test_every_preset_designs_and_its_results_json_is_schema_valid(name, preset_result):
     r = preset_result(name)
     text = dumps_result(r)  # allow_nan=False: a NaN or inf would raise here
