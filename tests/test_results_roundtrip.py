@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from strainwave import design, load_preset
-from strainwave.io.config import params_from_dict, params_to_dict, preset_names
+from strainwave.io.canonical import params_to_dict
+from strainwave.io.config import params_from_dict, preset_names
 from strainwave.io.results import (
     dumps_result,
     loads_result,

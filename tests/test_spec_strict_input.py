@@ -13,12 +13,12 @@ from pathlib import Path
 import pytest
 
 from strainwave import DesignError, InputError, design
+from strainwave.io.canonical import preset_show
 from strainwave.io.config import (
     load_preset,
     loads_config,
     preset_dir,
     preset_names,
-    preset_show,
     preset_text,
 )
 from strainwave.params import GearParams, fields

@@ -224,7 +224,10 @@ def test_coning_pivot_closed_form():
     "line,message",
     [
         ("bearing_thickness_mm = -1", r"bearing_thickness_mm: got -1"),
-        ("measured_file = 3", r"measured_file: is used only with wave_generator\.shape = \"measured\""),
+        (
+            "measured_file = 3",
+            r"measured_file: is used only with wave_generator\.shape = \"measured\"",
+        ),
         ("bearing_thickness_m = 3", r"did you mean 'bearing_thickness_mm'"),
     ],
 )

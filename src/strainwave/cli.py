@@ -210,7 +210,8 @@ def cmd_cad(args: argparse.Namespace) -> int:
 
 def cmd_examples(args: argparse.Namespace) -> int:
     """``strainwave examples``: list the presets, or print one (``--show NAME``)."""
-    from .io.config import preset_names, preset_show, preset_text
+    from .io.canonical import preset_show
+    from .io.config import preset_names, preset_text
 
     if args.show:
         sys.stdout.write(preset_show(args.show))

@@ -39,10 +39,17 @@ __all__ = [
 class CSProfile(Protocol):
     """What the analysis needs of a CS tooth space (involute or the conjugate itself)."""
 
-    tip_radius: float
-    root_radius: float
-    base_radius: float
-    pressure_angle: float
+    @property
+    def tip_radius(self) -> float: ...
+
+    @property
+    def root_radius(self) -> float: ...
+
+    @property
+    def base_radius(self) -> float: ...
+
+    @property
+    def pressure_angle(self) -> float: ...
 
     def half_angle(self, radius: FloatArray, side: int) -> FloatArray: ...
 

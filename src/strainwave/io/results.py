@@ -18,7 +18,8 @@ from ..analysis.backlash import CircularSplineProfile, CSProfile
 from ..conjugate.swept import ConjugateProfile
 from ..kinematics.section import section_curve, wg_angle_grid
 from ..results import DesignResult, FlankAnalysis, PlanarResult, SectionResult
-from .config import params_from_dict, params_to_dict
+from .canonical import params_to_dict
+from .config import params_from_dict
 
 __all__ = [
     "result_to_dict",

@@ -11,16 +11,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
-from ..enums import ConingLaw, FitMethod, Kinematics, ToothProfile, WaveGeneratorShape
+from ..enums import ConingLaw, FitMethod, Kinematics, WaveGeneratorShape
 from ..errors import InputError
-from ..geometry.gear import gear_radii
 from . import spec
+from ._checks import _d, _err, _range, _validate
+from .gear import DctaParams, GearParams
 from .spec import fmt
 
 if TYPE_CHECKING:
-    from ..geometry.gear import GearGeometry
+    pass
 
 __all__ = [
     "DctaParams",
@@ -30,227 +31,6 @@ __all__ = [
     "AnalysisParams",
     "DesignParams",
 ]
-
-
-def _d(key: str) -> Any:
-    """The internal-unit default of a parameter, from the spec."""
-    f = spec.field(key)
-    return f.to_internal(f.default)
-
-
-def _validate(obj: object, owner: str) -> None:
-    """Type, finiteness, static range and choices of every spec field held by ``obj``."""
-    for f in spec.fields():
-        if f.owner != owner or f.kind not in ("int", "float", "bool", "enum"):
-            continue
-        value = spec.check_field(f, getattr(obj, f.attr))
-        if f.kind == "enum":
-            object.__setattr__(obj, f.attr, value)
-
-
-def _range(
-    owner: str, attr: str, value: float, lo: float | None, hi: float | None, **kw: Any
-) -> None:
-    """A range check whose bounds depend on other parameters (all in internal units)."""
-    f = spec.field_of(owner, attr)
-    conv = f.to_toml
-    spec.check_range(
-        f,
-        conv(value),
-        None if lo is None else conv(lo),
-        None if hi is None else conv(hi),
-        **kw,
-    )
-
-
-def _err(owner: str, attr: str, message: str) -> InputError:
-    return InputError(spec.field_of(owner, attr), message)
-
-
-@dataclass(frozen=True)
-class DctaParams:
-    """Double-circular-arc common-tangent (DCTA) flexspline tooth, in the tooth frame S1.
-
-    The right flank, from the root up: a concave dedendum arc (radius ``rho_f``), a straight
-    common tangent through the pitch point ``(s / 2, r1 - r_m)`` inclined by ``pressure_angle``
-    from the tooth axis and ``h_l`` long (centred on the pitch point), and a convex addendum arc
-    (radius ``rho_a``).  Both arcs are tangent to the segment.  The flank runs from the root
-    line ``y = y_p - hf`` to the tip line ``y = y_p + ha`` (y_p = r1 - r_m).  Lengths are
-    coefficients times the module.
-
-    Attributes
-    ----------
-    pressure_angle : rad, inclination of the common tangent from the tooth axis.
-    addendum_coefficient, dedendum_coefficient : ha*, hf*.
-    addendum_arc_radius_coefficient, dedendum_arc_radius_coefficient : rho_a*, rho_f*.
-    tangent_length_coefficient : h_l*.
-    thickness_ratio : s / p at the pitch line (p = pi m).
-    """
-
-    pressure_angle: float = _d("gear.dcta.pressure_angle_deg")
-    addendum_coefficient: float = _d("gear.dcta.addendum_coefficient")
-    dedendum_coefficient: float = _d("gear.dcta.dedendum_coefficient")
-    addendum_arc_radius_coefficient: float = _d("gear.dcta.addendum_arc_radius_coefficient")
-    dedendum_arc_radius_coefficient: float = _d("gear.dcta.dedendum_arc_radius_coefficient")
-    tangent_length_coefficient: float = _d("gear.dcta.tangent_length_coefficient")
-    thickness_ratio: float = _d("gear.dcta.thickness_ratio")
-
-    def __post_init__(self) -> None:
-        _validate(self, "gear.dcta")
-
-
-@dataclass(frozen=True)
-class GearParams:
-    """Tooth data of the flexspline (FS, external, z1 teeth) and circular spline (CS, z2 teeth).
-
-    Attributes
-    ----------
-    tooth_count_flexspline, tooth_count_circular_spline : int
-        z1 and z2; z2 - z1 must be a positive multiple of ``wave_count``.
-    module : float, mm
-    pressure_angle : float, rad
-        Standard pressure angle alpha0 of both involutes.
-    profile_shift_flexspline : float
-        x1, in the standard convention ``s1 = m (pi/2 + 2 x1 tan alpha0)``.
-    addendum_coefficient, dedendum_clearance_coefficient : float
-        ha* and c*; FS root radius ``rf1 = r1 - (ha* + c* - x1) m``.
-    flexspline_tip_radius : float or None, mm
-        ra1.  None: ``r1 + (ha* + x1 - tip_reduction_coefficient) m``.
-    tip_reduction_coefficient : float
-        Used only when ``flexspline_tip_radius`` is None.
-    neutral_radius : float or None, mm
-        r_m, radius of the undeformed neutral line.  None: ``rf1 - rim_thickness / 2``.
-    rim_thickness : float or None, mm
-        Wall thickness below the FS tooth root; used only when ``neutral_radius`` is None.
-    flexspline_form_radius : float or None, mm
-        Lowest radius of the FS active involute flank.  None: ``rf1 + 0.2 m`` (THEORY 1.6).
-    circular_spline_tip_radius, circular_spline_root_radius : float or None, mm
-        ra2 and rf2 of the **reference** section.  None: from the fitted (standard) x2 of each
-        section, ``ra2 = ra1 - (x1 - x2) m`` and ``rf2 = r2 + (x2 + ha* + c*) m``.
-    circular_spline_radii_follow_shift : bool
-        True (default): given radii move with the profile shift along the axis, as the standard
-        relations do (``ra2_k = ra2_ref + (x2_k - x2_ref) m``, the same for rf2).  False: the
-        given radii are used unchanged in every section.
-    wave_count : int
-        Number of waves (2 for the usual double-wave drive).
-    """
-
-    tooth_count_flexspline: int
-    tooth_count_circular_spline: int
-    module: float
-    pressure_angle: float = _d("gear.pressure_angle_deg")
-    profile_shift_flexspline: float = _d("gear.profile_shift_flexspline")
-    addendum_coefficient: float = _d("gear.addendum_coefficient")
-    dedendum_clearance_coefficient: float = _d("gear.dedendum_clearance_coefficient")
-    flexspline_tip_radius: float | None = None
-    tip_reduction_coefficient: float = _d("gear.tip_reduction_coefficient")
-    neutral_radius: float | None = None
-    rim_thickness: float | None = None
-    flexspline_form_radius: float | None = None
-    circular_spline_tip_radius: float | None = None
-    circular_spline_root_radius: float | None = None
-    circular_spline_radii_follow_shift: bool = _d("gear.circular_spline_radii_follow_shift")
-    wave_count: int = _d("gear.wave_count")
-    tooth_profile: ToothProfile = ToothProfile(_d("gear.tooth_profile"))
-    dcta: DctaParams | None = None
-
-    def __post_init__(self) -> None:
-        G = "gear"
-        _validate(self, G)
-        for attr in (
-            "flexspline_tip_radius",
-            "neutral_radius",
-            "rim_thickness",
-            "flexspline_form_radius",
-            "circular_spline_tip_radius",
-            "circular_spline_root_radius",
-        ):
-            spec.check_field(spec.field_of(G, attr), getattr(self, attr))
-        if self.tooth_profile is ToothProfile.DCTA and self.dcta is None:
-            object.__setattr__(self, "dcta", DctaParams())
-        z1, z2, waves = (
-            self.tooth_count_flexspline,
-            self.tooth_count_circular_spline,
-            self.wave_count,
-        )
-        dz = z2 - z1
-        if dz <= 0 or dz % waves != 0:
-            raise _err(
-                G,
-                "tooth_count_circular_spline",
-                f"tooth difference z2 - z1 must be a positive multiple of the wave count, got "
-                f"{dz} ({z2} - {z1}) for {waves} waves; e.g. set it to {z1 + waves}",
-            )
-        g = gear_radii(self)
-        if self.flexspline_tip_radius is not None:
-            _range(
-                G,
-                "flexspline_tip_radius",
-                self.flexspline_tip_radius,
-                g["rf1"],
-                g["r1"] + (self.addendum_coefficient + self.profile_shift_flexspline) * self.module,
-                lo_open=True,
-                reason="the FS tip must lie above the FS root circle and not above the standard "
-                "tip circle",
-            )
-        if self.neutral_radius is not None and self.rim_thickness is not None:
-            raise _err(
-                G, "neutral_radius", "give either neutral_radius_mm or rim_thickness_mm, not both"
-            )
-        if self.rim_thickness is not None:
-            _range(
-                G, "rim_thickness", self.rim_thickness, 0.0, g["rf1"], lo_open=True, hi_open=True
-            )
-        if self.neutral_radius is not None:
-            _range(
-                G,
-                "neutral_radius",
-                self.neutral_radius,
-                0.5 * g["rf1"],
-                g["rf1"],
-                hi_open=True,
-                reason="the neutral line must lie inside the rim, below the FS tooth root "
-                f"circle rf1 = {g['rf1']:.4f} mm",
-            )
-        rb1 = g["r1"] * math.cos(self.pressure_angle)
-        if self.flexspline_form_radius is not None:
-            _range(
-                G,
-                "flexspline_form_radius",
-                self.flexspline_form_radius,
-                max(rb1, g["rf1"]),
-                g["ra1"],
-                hi_open=True,
-                reason="the active flank starts above the root and the base circle",
-            )
-        if self.circular_spline_tip_radius is not None:
-            _range(
-                G,
-                "circular_spline_tip_radius",
-                self.circular_spline_tip_radius,
-                g["r2"] * math.cos(self.pressure_angle),
-                None,
-                lo_open=True,
-                reason="the CS tip circle must lie outside the CS base circle",
-            )
-        if self.circular_spline_root_radius is not None:
-            lo = self.circular_spline_tip_radius if self.circular_spline_tip_radius else g["r2"]
-            _range(
-                G,
-                "circular_spline_root_radius",
-                self.circular_spline_root_radius,
-                lo,
-                None,
-                lo_open=True,
-                reason="the CS root circle must lie outside its tip circle",
-            )
-
-    @property
-    def geometry(self) -> GearGeometry:
-        """Derived radii and angles (see :class:`~strainwave.geometry.gear.GearGeometry`)."""
-        from ..geometry.gear import GearGeometry
-
-        return GearGeometry.from_params(self)
 
 
 @dataclass(frozen=True)

@@ -145,7 +145,7 @@ class Field:
     def range_text(self) -> str:
         """The valid range as ``[lo, hi]`` in TOML units (or the choices)."""
         if self.choices is not None:
-            return ", ".join(repr(m.value) for m in self.choices)  # type: ignore[attr-defined]
+            return ", ".join(repr(m.value) for m in self.choices)
         if self.lo is None and self.hi is None:
             return ""
         left = "(" if self.lo_open or self.lo is None else "["
