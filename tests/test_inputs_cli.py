@@ -169,12 +169,14 @@ def test_verify_command(capsys):
 
 def test_import_does_not_load_cad_or_plotting():
     code = (
-        "import sys, strainwave; strainwave.design(strainwave.load_preset('seed-L80')); "
+        "import sys, strainwave; loader = 'strainwave.io.config' in sys.modules; "
+        "strainwave.design(strainwave.load_preset('seed-L80')); "
         "bad = [m for m in ('OCP', 'build123d', 'matplotlib', 'ezdxf', 'trimesh') "
-        "if m in sys.modules]; print(bad)"
+        "if m in sys.modules]; print(loader, bad)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "[]"
+    # the TOML loader is loaded on first use only; CAD and plotting never by the core
+    assert out.stdout.strip() == "False []"
 
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
