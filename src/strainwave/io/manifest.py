@@ -12,7 +12,7 @@ import datetime as _dt
 import hashlib
 import json
 import os
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 from typing import Any
 
 __all__ = [
@@ -23,6 +23,7 @@ __all__ = [
     "build_manifest",
     "write_manifest",
     "verify_manifest",
+    "read_bundle_files",
 ]
 
 MANIFEST_NAME = "manifest.json"
@@ -181,3 +182,47 @@ def verify_manifest(out_dir: Path) -> list[str]:
         elif sha256_file(p) != f["sha256"]:
             problems.append(f"{rel}: SHA-256 differs")
     return problems
+
+
+def _safe_rel(path: object) -> str | None:
+    """``path`` as a normalised relative POSIX path inside the directory, else None."""
+    if not isinstance(path, str) or not path or "\x00" in path or "\\" in path:
+        return None
+    p = PurePosixPath(path)
+    if p.is_absolute() or any(part in ("", ".", "..") for part in path.split("/")):
+        return None
+    return p.as_posix()
+
+
+def read_bundle_files(directory: Path) -> frozenset[str] | None:
+    """The files of the strainwave bundle in ``directory``, or None if it holds none.
+
+    Parameters
+    ----------
+    directory : Path
+        A directory that may hold an earlier bundle.
+
+    Returns
+    -------
+    frozenset of str or None
+        The relative paths (``/`` separators) its ``manifest.json`` lists, plus
+        ``manifest.json`` itself; None if there is no readable manifest whose ``format`` is
+        ``"strainwave-manifest"``.  Entries that are not plain relative paths inside the
+        directory (absolute, ``..``) are ignored: they are never touched.
+    """
+    path = Path(directory) / MANIFEST_NAME
+    if path.is_symlink() or not path.is_file():
+        return None
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(data, dict) or data.get("format") != "strainwave-manifest":
+        return None
+    listed = {MANIFEST_NAME}
+    entries = data.get("files")
+    for entry in entries if isinstance(entries, list) else []:
+        rel = _safe_rel(entry.get("path") if isinstance(entry, dict) else None)
+        if rel is not None:
+            listed.add(rel)
+    return frozenset(listed)

@@ -25,18 +25,15 @@ No command-line words here: the CLI adds ``--out`` / ``--force`` to the messages
 from __future__ import annotations
 
 import contextlib
-import json
 import os
 import shutil
-import signal
 import tempfile
-import threading
-from collections.abc import Iterator
 from pathlib import Path, PurePosixPath
-from types import FrameType, TracebackType
+from types import TracebackType
 
 from ..errors import StrainwaveError
-from .manifest import MANIFEST_NAME
+from .manifest import MANIFEST_NAME, read_bundle_files
+from .signals import Interrupted, critical, handle_signals
 
 __all__ = [
     "OutDirError",
@@ -82,123 +79,6 @@ class UnlistedFileError(OutDirError):
 
 class SwitchError(StrainwaveError):
     """Moving the new bundle into place failed; the old bundle was restored (or kept aside)."""
-
-
-class Interrupted(KeyboardInterrupt):
-    """SIGINT, SIGTERM or SIGHUP arrived; :attr:`signum` says which.
-
-    A :class:`KeyboardInterrupt`, so that code which handles Ctrl-C handles all three.
-    """
-
-    def __init__(self, signum: int) -> None:
-        self.signum = signum
-        try:
-            name = signal.Signals(signum).name
-        except ValueError:  # pragma: no cover - not a known signal
-            name = f"signal {signum}"
-        self.name = name
-        super().__init__(name)
-
-
-# --- signals --------------------------------------------------------------------------------
-
-_HANDLED = tuple(getattr(signal, n) for n in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, n))
-_state = {"depth": 0, "pending": 0}
-
-
-def _on_signal(signum: int, frame: FrameType | None) -> None:
-    if _state["depth"] > 0:
-        _state["pending"] = _state["pending"] or signum
-        return
-    raise Interrupted(signum)
-
-
-@contextlib.contextmanager
-def handle_signals() -> Iterator[None]:
-    """Raise :class:`Interrupted` on SIGINT, SIGTERM and SIGHUP while the block runs.
-
-    A signal that is ignored when the block starts stays ignored (``nohup`` keeps working).
-    Outside the main thread (where Python cannot install handlers) this does nothing.  The
-    previous handlers are restored on exit.
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    old = {s: signal.getsignal(s) for s in _HANDLED}
-    old = {s: h for s, h in old.items() if h is not signal.SIG_IGN}
-    _state["depth"], _state["pending"] = 0, 0
-    try:
-        for s in old:
-            signal.signal(s, _on_signal)
-        yield
-    finally:
-        for s, h in old.items():
-            signal.signal(s, h)
-        _state["depth"], _state["pending"] = 0, 0
-
-
-@contextlib.contextmanager
-def critical() -> Iterator[None]:
-    """Hold back the signals of :func:`handle_signals` until the block has finished.
-
-    A signal that arrived meanwhile is raised as :class:`Interrupted` when the outermost
-    ``critical`` block ends (chained to the block's own exception, if it raised one).
-    """
-    _state["depth"] += 1
-    try:
-        yield
-    finally:
-        _state["depth"] -= 1
-        if _state["depth"] == 0 and _state["pending"]:
-            signum, _state["pending"] = _state["pending"], 0
-            raise Interrupted(signum)
-
-
-# --- the old bundle -------------------------------------------------------------------------
-
-
-def _safe_rel(path: object) -> str | None:
-    """``path`` as a normalised relative POSIX path inside the directory, else None."""
-    if not isinstance(path, str) or not path or "\x00" in path or "\\" in path:
-        return None
-    p = PurePosixPath(path)
-    if p.is_absolute() or any(part in ("", ".", "..") for part in path.split("/")):
-        return None
-    return p.as_posix()
-
-
-def read_bundle_files(directory: Path) -> frozenset[str] | None:
-    """The files of the strainwave bundle in ``directory``, or None if it holds none.
-
-    Parameters
-    ----------
-    directory : Path
-        A directory that may hold an earlier bundle.
-
-    Returns
-    -------
-    frozenset of str or None
-        The relative paths (``/`` separators) its ``manifest.json`` lists, plus
-        ``manifest.json`` itself; None if there is no readable manifest whose ``format`` is
-        ``"strainwave-manifest"``.  Entries that are not plain relative paths inside the
-        directory (absolute, ``..``) are ignored: they are never touched.
-    """
-    path = Path(directory) / MANIFEST_NAME
-    if path.is_symlink() or not path.is_file():
-        return None
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None
-    if not isinstance(data, dict) or data.get("format") != "strainwave-manifest":
-        return None
-    listed = {MANIFEST_NAME}
-    entries = data.get("files")
-    for entry in entries if isinstance(entries, list) else []:
-        rel = _safe_rel(entry.get("path") if isinstance(entry, dict) else None)
-        if rel is not None:
-            listed.add(rel)
-    return frozenset(listed)
 
 
 # --- the output directory -------------------------------------------------------------------
