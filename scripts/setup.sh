@@ -24,5 +24,5 @@ if [ ! -x .venv/bin/python ]; then
   "$PY" -m venv .venv
 fi
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e ".[test,plot,cad]"
+.venv/bin/python -m pip install -q -e ".[test,plot,cad,sweep,ui,load]"
 echo "setup: done ($(.venv/bin/python -c 'import strainwave; print("strainwave", strainwave.__version__)'))" >&2

@@ -300,7 +300,29 @@ def build_parser() -> argparse.ArgumentParser:
     e.set_defaults(func=cmd_examples)
     v = sub.add_parser("verify", help="run the built-in verification cases")
     v.set_defaults(func=cmd_verify)
+    for module in COMMAND_MODULES:
+        _register(sub, module)
     return p
+
+
+#: Adapter packages that add sub-commands: each has a module ``<package>.command`` with
+#: ``register(subparsers)`` adding its parsers (``set_defaults(func=...)``; the function takes
+#: the parsed arguments and returns the exit status).  Imported only to build the parser: a
+#: missing optional extra removes nothing but that command's features (its ``func`` says so).
+COMMAND_MODULES = ("strainwave.sweep", "strainwave.ui", "strainwave.load")
+
+
+def _register(sub: argparse._SubParsersAction, package: str) -> None:
+    import importlib
+    import importlib.util
+
+    name = f"{package}.command"
+    try:
+        if importlib.util.find_spec(package) is None or importlib.util.find_spec(name) is None:
+            return
+    except ModuleNotFoundError:  # pragma: no cover - parent package missing
+        return
+    importlib.import_module(name).register(sub)
 
 
 def main(argv: list[str] | None = None) -> int:
