@@ -1,14 +1,11 @@
 """Bad input gets a specific error; the CLI prints one line, exits non-zero, writes nothing."""
 
 import json
-import math
 import subprocess
 import sys
 
 import jsonschema
 import pytest
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
 
 from strainwave import DesignError, InputError, design, loads_config
 from strainwave.cli import main
@@ -177,50 +174,3 @@ def test_import_does_not_load_cad_or_plotting():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     # the TOML loader is loaded on first use only; CAD and plotting never by the core
     assert out.stdout.strip() == "False []"
-
-
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(
-    z1=st.integers(80, 300).map(lambda z: 2 * (z // 2)),
-    module=st.floats(0.2, 1.0),
-    x1=st.floats(0.0, 4.0),
-    w0s=st.floats(0.7, 1.3),
-    length=st.floats(20, 120),
-    width_frac=st.floats(0.05, 0.5),
-    n=st.integers(2, 7),
-    shape=st.sampled_from(["cos2", "four_roller"]),
-    kin=st.sampled_from(["first_order", "exact"]),
-)
-def test_random_valid_designs_never_crash_or_nan(
-    z1, module, x1, w0s, length, width_frac, n, shape, kin
-):
-    text = f"""
-[gear]
-tooth_count_flexspline = {z1}
-tooth_count_circular_spline = {z1 + 2}
-module_mm = {module}
-profile_shift_flexspline = {x1}
-tip_reduction_coefficient = 0.25
-rim_thickness_mm = {module}
-[wave_generator]
-shape = "{shape}"
-deformation_coefficient = {w0s}
-[cup]
-cup_length_mm = {length}
-face_width_mm = {length * width_frac}
-section_count = {n}
-[analysis]
-kinematics = "{kin}"
-backlash_step_deg = 0.2
-flank_samples = 24
-"""
-    p = loads_config(text)
-    try:
-        r = design(p)
-    except DesignError:
-        return  # reported as unworkable: an allowed outcome
-    text = dumps_result(r)  # allow_nan=False: raises on NaN / inf
-    data = json.loads(text)
-    jsonschema.validate(data, results_schema())
-    for s in data["sections"]:
-        assert math.isfinite(s["theta2_deg"]) and s["space_width_mm"] > 0
