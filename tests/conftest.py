@@ -24,6 +24,18 @@ SLOW_TESTS = {
     ("test_output_safety.py", "test_full_bundle_keeps_user_files_and_drops_its_own_stale_files"): (
         "writes two full bundles with every figure (~13 s)"
     ),
+    # DCTA designs take 7-15 s each: the quick run designs dcta-100-102 once (the session
+    # fixture ``dcta``, used by tests/test_invariants.py); these design it again
+    ("test_wave_generators_dcta.py", "test_dcta_design_is_conjugate_and_interference_free"): (
+        "its module fixture designs dcta-100-102 a second time (~14 s); could use ``dcta``"
+    ),
+    ("test_invariants.py", "test_dcta_with_profile_shift_3_reads_theta2_inside_the_flank"): (
+        "a DCTA design through the CLI (~10 s)"
+    ),
+    ("test_invariants.py", "test_cheap_dcta_results_do_not_move_under_a_1e_15_perturbation"): (
+        "two DCTA designs (~7 s)"
+    ),
+    ("test_bundle.py", "test_report_renders_in_chromium"): "starts headless Chromium twice (~3 s)",
 }
 
 
