@@ -270,3 +270,18 @@ def test_run_cad_rejects_bad_options(l80, tmp_path):
     with pytest.raises(InputError, match="outer radius"):
         solids.build_circular_spline(r, "spatial", teeth=3, outer_radius=52.0)
     assert not any((tmp_path / d).exists() for d in "abcd")
+
+
+@pytest.mark.parametrize(
+    ("args", "parameter"),
+    [(["--wg-angle", "nan"], "wg_angle_deg"), (["--teeth", "200"], "teeth")],
+)
+def test_cli_cad_input_errors_exit_2_before_any_file(tmp_path, capsys, args, parameter):
+    from strainwave.cli import main
+
+    out = tmp_path / "out"
+    assert main(["cad", "--example", "seed-L80", "--out", str(out), *args]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "internal error" not in err[0]
+    assert parameter in err[0] or ("--" + parameter.split("_")[0]) in err[0]
+    assert not out.exists()
