@@ -75,7 +75,8 @@ def test_brute_force_check_can_fail():
 
 
 def test_seed_conjugate_branch_location():
-    # THEORY 7: the conjugate branch of section 5 runs phi ~ 0.8 -> 3.6 deg over rf1+0.1 .. ra1
+    # independent recomputation: the conjugate branch of section 5 runs phi ~ 0.8 -> 3.6 deg
+    # over rf1+0.1 .. ra1
     curve = section_curve(P, 0.5)
     fl = fs_flanks(G, G.rf1 + 0.1)[1]
     env = solve_envelope(curve, fl, fl.samples(81), G.z1, G.z2, binding_base_radius=G.rb2)

@@ -415,18 +415,15 @@ flank_samples = 24
 """
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=ValueError,
-    reason="kinematics/cams.py TwoDiscShape brackets the disc radius from rm - 20 w0, where the "
-    "eccentricity exceeds the disc radius: sqrt of a negative number, brentq ValueError "
-    "(a generic internal error) for z1 below ~82 w0*; found by the hypothesis test",
-)
 def test_two_disc_cam_of_a_small_gear_designs_or_is_a_named_error():
+    """Found by the hypothesis test: the disc-radius bracket used to start where the disc
+    eccentricity exceeds the disc radius (sqrt of a negative number, a generic ValueError)."""
     try:
-        design(loads_config(TWO_DISC_SMALL_Z1))
-    except (DesignError, InputError):
-        pass
+        r = design(loads_config(TWO_DISC_SMALL_Z1))
+    except (DesignError, InputError) as exc:
+        assert "wave_generator." in str(exc) or "section" in str(exc)
+    else:
+        check_invariants(r)
 
 
 def test_random_valid_designs_mostly_design():

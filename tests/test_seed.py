@@ -1,4 +1,4 @@
-"""The seed paper's worked example (THEORY 7) and the planar comparison."""
+"""The seed paper's worked example (recomputed independently) and the planar comparison."""
 
 import math
 
@@ -20,7 +20,7 @@ def test_seed_l80_theta2_and_space_width(seed80, sec):
 
 
 def test_seed_l80_matches_independent_recomputation(seed80):
-    # THEORY 7 (recomputed independently): 1.0786 / 1.0660 / 1.0546 deg
+    # the paper's worked example recomputed independently: 1.0786 / 1.0660 / 1.0546 deg
     for sec, th in ((1, 1.0786), (5, 1.0660), (9, 1.0546)):
         assert DEG(seed80.section(sec).theta2) == pytest.approx(th, abs=0.0001)
 
@@ -68,7 +68,7 @@ def test_planar_interferes_at_open_end_and_clears_at_diaphragm_end(seed80):
     assert -15e-3 < p1.min_backlash < -7e-3  # ~ -10 um: interference
     assert p1.interference_intervals
     assert p9.min_backlash > 5e-3  # clearance
-    # in the conjugate zone itself section 9 has ~ +10 um (THEORY 1.7)
+    # in the conjugate zone itself section 9 has ~ +10 um (docs/method.md)
     near = np.abs(seed80.phi - math.radians(6)) < math.radians(4)
     assert 8e-3 < np.min(p9.backlash[near]) < 12e-3
 
@@ -86,7 +86,7 @@ def test_spatial_meshes_in_every_section_and_zone_ratio(seed80):
 
 
 def test_mesh_intervals_near_theory_recomputation(seed80):
-    # THEORY 1.7: [-1.0, 4.5], [0.7, 6.5], [2.7, 9.1] deg (circumferential measure);
+    # independent recomputation (circumferential measure): [-1.0, 4.5], [0.7, 6.5], [2.7, 9.1] deg;
     # ours is the normal measure with exact tip-circle crossings: within 0.6 deg
     for sec, (lo, hi) in {1: (-1.0, 4.5), 5: (0.7, 6.5), 9: (2.7, 9.1)}.items():
         iv = seed80.section(sec).flanks[1].mesh_interval
@@ -128,5 +128,6 @@ def test_exact_kinematics_agrees_with_first_order():
     pe = replace(p, analysis=replace(p.analysis, kinematics="exact"))
     a, b = design(p), design(pe)
     for sa, sb in zip(a.sections, b.sections, strict=True):
-        # THEORY 7 says "about +-0.0005 deg"; measured here: <= 0.00055 deg (section 9)
+        # the independent recomputation says "about +-0.0005 deg"; measured here:
+        # <= 0.00055 deg (section 9)
         assert DEG(sa.theta2) == pytest.approx(DEG(sb.theta2), abs=0.0007)

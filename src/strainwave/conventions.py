@@ -17,14 +17,14 @@ Angles and frames (the seed paper's convention)
   ``phi_H`` is the angle of the major axis in the CS frame.
 * **Material angle phi**: the angular position of an FS tooth's symmetry line on the
   *undeformed* neutral circle, measured in the WG frame from the major axis.  phi is the x-axis of
-  every backlash plot and every interval reported (THEORY section 1.7).
+  every backlash plot and every interval reported (docs/method.md).
 * **Tooth frame S1**: origin on the deformed neutral curve, y1 along the outward normal of the
   neutral curve (the tooth symmetry line), x1 = y1 turned by -90 deg.  A flexspline tooth profile
   is given in S1; its y is measured from the neutral curve (the FS centre is at (0, -r_m)).
 * The **right flank** of a tooth or of a space is the one on the +x side of its symmetry line;
   the left flank is its mirror image x -> -x.
 
-Kinematics with the circular spline fixed (THEORY section 2.2)
+Kinematics with the circular spline fixed (docs/method.md)
 --------------------------------------------------------------
 * Gear ratio WG -> FS: ``i = -z1 / (z2 - z1)``.
 * The FS tooth with material angle phi (tooth 0, which sits in space 0 at phi = 0) is reached

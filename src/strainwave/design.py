@@ -25,7 +25,12 @@ from .analysis.meshing import (
     require_working,
 )
 from .analysis.section import SectionMeshing, analyse_section, meshing_zones, radial_clearance
-from .conjugate.section import attach_involute_profiles, flank_sampling, section_conjugate
+from .conjugate.section import (
+    attach_involute_profiles,
+    flank_sampling,
+    kinematics_spread,
+    section_conjugate,
+)
 from .geometry.flanks import fs_flanks
 from .kinematics.neutral_curve import NeutralCurve
 from .kinematics.section import (
@@ -130,6 +135,9 @@ def design(
                 planar_flanks=m.planar_flanks,
                 radial_clearance=rc,
                 engaged_pairs=pairs_stats(m.pairs_spatial),
+                kinematics_spread=kinematics_spread(
+                    params, w0s[k], positions[k], sampling, prof, tolerances
+                ),
             )
         )
     require_blank_outside_roots(

@@ -67,6 +67,9 @@ class SectionResult:
     #: envelope and fit statistics of a section read back from results.json (whose ``envelope``
     #: and ``fit`` are then empty: the file carries the figures, not the sampled points)
     summary: dict[str, Any] | None = None
+    #: the other kinematics model's flank shift in this section
+    #: (:func:`strainwave.conjugate.section.kinematics_spread`)
+    kinematics_spread: dict[str, Any] = field(default_factory=dict)
 
     @property
     def theta2(self) -> float:

@@ -21,7 +21,13 @@ from ..tolerances import Tolerances
 from .cs_profile import conjugate_section, involute_cs_profile
 from .envelope import EnvelopeResult, solve_envelopes
 
-__all__ = ["FlankSampling", "flank_sampling", "section_conjugate", "attach_involute_profiles"]
+__all__ = [
+    "FlankSampling",
+    "flank_sampling",
+    "section_conjugate",
+    "attach_involute_profiles",
+    "kinematics_spread",
+]
 
 
 @dataclass(frozen=True)
@@ -105,3 +111,62 @@ def attach_involute_profiles(params: DesignParams, partial: list[dict[str, Any]]
     x2_ref = partial[params.cup.reference_index]["x2"]
     for data in partial:
         data["profile"] = involute_cs_profile(params, data, x2_ref)
+
+
+def kinematics_spread(
+    params: DesignParams,
+    w0: float,
+    position: float,
+    sampling: FlankSampling,
+    profile: Any,
+    tolerances: Tolerances,
+) -> dict[str, Any]:
+    """How much the other kinematics model would move this section's CS flank.
+
+    The envelope of both FS flanks is solved again with the other model (first order <->
+    exact; no backlash map) and compared with the designed CS profile:
+
+    * involute CS: the other model's fitted half angle ``theta2_other`` per flank and the flank
+      shift ``rb2 (theta2_other - theta2)`` (mm, the normal distance between the two involutes);
+    * any CS: ``min_gap``, the smallest normal gap (mm, < 0 interference) between the other
+      model's envelope and the designed flank between the CS tip and root circles; for a
+      conjugate (non-involute) CS the flank shift is that gap.
+
+    Returns ``{"model", "theta2_other": {side: rad} (involute only), "shift": {side: mm},
+    "min_gap": {side: mm}, "spread": mm}`` with ``spread = max |shift|``.
+    """
+    from dataclasses import replace
+
+    from ..enums import Kinematics
+    from ..kinematics.section import section_curve
+
+    geom, an = params.gear.geometry, params.analysis
+    other = Kinematics.EXACT if an.kinematics is Kinematics.FIRST_ORDER else Kinematics.FIRST_ORDER
+    p2 = replace(params, analysis=replace(an, kinematics=other))
+    curve = section_curve(p2, w0, tolerances, position)
+    envs = solve_envelopes(
+        curve,
+        [sampling.active[1], sampling.active[-1]],
+        sampling.t_active,
+        geom.z1,
+        geom.z2,
+        binding_base_radius=geom.rb2,
+        waves=geom.wave_count,
+        tolerances=tolerances,
+    )
+    out: dict[str, Any] = {"model": other.value, "theta2_other": {}, "shift": {}, "min_gap": {}}
+    for side, e in zip((1, -1), envs, strict=True):
+        band = (e.radius >= profile.tip_radius) & (e.radius <= profile.root_radius)
+        r, a = e.radius[band], e.angle[band] * side
+        gap = (profile.half_angle(r, side) - a) * profile.normal_factor(r, side)
+        out["min_gap"][side] = float(gap.min()) if gap.size else float("inf")
+        if geom.is_involute:
+            fit = fit_involute_flank(
+                e.radius, e.angle * side, geom.pressure_angle, geom.rb2, an.fit_method
+            )
+            out["theta2_other"][side] = fit.theta2
+            out["shift"][side] = geom.rb2 * (fit.theta2 - profile.theta2(side))
+        else:
+            out["shift"][side] = out["min_gap"][side] if gap.size else 0.0
+    out["spread"] = max(abs(v) for v in out["shift"].values())
+    return out

@@ -1,7 +1,7 @@
 """Fit a manufacturable internal involute (one half-angle theta2 per flank) to conjugate points.
 
 For an internal involute the half angle of the tooth space at radius r is
-``eta(r) = theta2 + inv a0 - inv a_r`` (THEORY 1.6).  A conjugate point at radius r_k and angle
+``eta(r) = theta2 + inv a0 - inv a_r`` (docs/method.md).  A conjugate point at radius r_k and angle
 zeta_k from the space axis lies on the clearance side of the flank when ``eta(r_k) >= zeta_k``;
 its **normal** deviation from the flank is ``r_b2 (eta(r_k) - zeta_k)`` (both lie on involutes of
 the same base circle, which are parallel curves at that normal distance).

@@ -40,7 +40,7 @@ def roll_angle(radius: FloatArray | float, base_radius: float) -> FloatArray:
 def cs_space_half_angle(
     radius: FloatArray, theta2: float, pressure_angle: float, base_radius: float
 ) -> FloatArray:
-    """Half angle of an internal-involute tooth space at ``radius`` (THEORY 3.1).
+    """Half angle of an internal-involute tooth space at ``radius`` (docs/method.md).
 
     ``eta(r) = theta2 + inv a0 - inv a_r`` with ``a_r = arccos(r_b2 / r)``; theta2 is the half
     angle on the pitch circle (space width ``e2 = 2 r2 theta2``).
@@ -137,7 +137,7 @@ class InvoluteFlank:
 def seed_involute(
     u: FloatArray, r1: float, theta1: float, pressure_angle: float, neutral_radius: float
 ) -> FloatArray:
-    """The seed's FS right-flank equations (THEORY 3.1), for cross-checking only::
+    """The seed's FS right-flank equations (docs/method.md), for cross-checking only::
 
     x = r1 [-sin(u - th1) + u cos a0 cos(u - th1 + a0)]
     y = r1 [ cos(u - th1) + u cos a0 sin(u - th1 + a0)] - r_m

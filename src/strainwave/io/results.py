@@ -1,7 +1,8 @@
 """results.json: the design result as plain JSON (degrees, mm, um; ``null`` for "none").
 
 The layout is fixed by ``schema/results.schema.json`` (JSON Schema draft 2020-12), which the
-tests check every output against.  Angles are the material angle phi of THEORY 1.7 in degrees.
+tests check every output against.  Angles are the material angle phi (docs/conventions.md),
+in degrees.
 """
 
 from __future__ import annotations
@@ -69,7 +70,13 @@ def _neutral(nc: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def _section(s: SectionResult) -> dict[str, Any]:
+def _theta2_radius(profile: CSProfile, r2: float) -> float:
+    """The circle on which theta2 and the space width are read: the pitch circle of an involute
+    CS, the reference circle of a conjugate one (docs/conventions.md)."""
+    return float(getattr(profile, "reference_radius", r2))
+
+
+def _section(s: SectionResult, r2: float) -> dict[str, Any]:
     right = _flank(s.flanks[1])
     return {
         "index": s.index,
@@ -77,6 +84,7 @@ def _section(s: SectionResult) -> dict[str, Any]:
         "w0_mm": round(s.w0, 6),
         "theta2_deg": _deg(s.profile.theta2_right),
         "theta2_left_deg": _deg(s.profile.theta2_left),
+        "theta2_radius_mm": round(_theta2_radius(s.profile, r2), 6),
         "space_width_mm": round(s.space_width, 6),
         "x2": round(s.x2, 6),
         "tip_radius_mm": round(s.profile.tip_radius, 6),
@@ -91,6 +99,7 @@ def _section(s: SectionResult) -> dict[str, Any]:
         "radial_clearance_mm": {k: round(v, 6) for k, v in s.radial_clearance.items()},
         "neutral_curve": _neutral(s.neutral_curve),
         "envelope": s.envelope_stats,
+        **_kinematics(s.kinematics_spread),
         **_profile_nodes(s.profile),
     }
 
@@ -141,10 +150,11 @@ def result_to_dict(r: DesignResult) -> dict[str, Any]:
             "pitch_radius_mm": g.r2,
             "base_radius_mm": round(g.rb2, 6),
         },
-        "sections": [_section(s) for s in r.sections],
+        "sections": [_section(s, g.r2) for s in r.sections],
         "planar": {
             "reference_section": r.planar.reference_section,
             "theta2_deg": _deg(r.planar.profile.theta2_right),
+            "theta2_radius_mm": round(_theta2_radius(r.planar.profile, g.r2), 6),
             "space_width_mm": round(r.planar.space_width, 6),
             "x2": round(r.planar.x2, 6),
             "tip_radius_mm": round(r.planar.profile.tip_radius, 6),
@@ -173,6 +183,40 @@ def results_schema() -> dict[str, Any]:
     """The JSON Schema of results.json."""
     text = (resources.files("strainwave") / "schema" / "results.schema.json").read_text("utf-8")
     return json.loads(text)
+
+
+def _kinematics(k: dict[str, Any]) -> dict[str, Any]:
+    """The other kinematics model's flank shift (``kinematics_spread_um``) and its figures."""
+    if not k:
+        return {}
+    other: dict[str, Any] = {
+        "model": k["model"],
+        "min_gap_um": _um(k["min_gap"][1]),
+        "min_gap_left_um": _um(k["min_gap"][-1]),
+        "shift_um": _um(k["shift"][1]),
+        "shift_left_um": _um(k["shift"][-1]),
+    }
+    if k["theta2_other"]:
+        other["theta2_deg"] = _deg(k["theta2_other"][1])
+        other["theta2_left_deg"] = _deg(k["theta2_other"][-1])
+    return {"kinematics_spread_um": _um(k["spread"]), "kinematics_other": other}
+
+
+def _kinematics_back(d: dict[str, Any]) -> dict[str, Any]:
+    o = d.get("kinematics_other")
+    if o is None:
+        return {}
+    return {
+        "model": o["model"],
+        "theta2_other": (
+            {1: math.radians(o["theta2_deg"]), -1: math.radians(o["theta2_left_deg"])}
+            if "theta2_deg" in o
+            else {}
+        ),
+        "shift": {1: _mm(o["shift_um"]), -1: _mm(o["shift_left_um"])},
+        "min_gap": {1: _mm(o["min_gap_um"]), -1: _mm(o["min_gap_left_um"])},
+        "spread": _mm(d["kinematics_spread_um"]),
+    }
 
 
 def _r15(x: float) -> float:
@@ -289,6 +333,7 @@ def result_from_dict(data: dict[str, Any]) -> DesignResult:
                 radial_clearance=dict(d["radial_clearance_mm"]),
                 engaged_pairs=dict(d["engaged_pairs"]),
                 neutral_curve=neutral,
+                kinematics_spread=_kinematics_back(d),
                 summary={
                     "fit_max_deviation": _mm(d["fit_max_deviation_um"]),
                     "fit_rms_deviation": _mm(d["fit_rms_deviation_um"]),

@@ -114,8 +114,13 @@ class TwoDiscShape(ShapeFunction):
             w = self._w(x, 0)
             return float(np.sum((w[1:] + w[:-1]) / 2 * np.diff(x)))
 
-        lo, hi = rm - 20 * w0, rm + w0 - 1e-9
-        if mean(lo) * mean(hi) > 0:
+        # the disc part needs rc >= e sin(phi) over the wrap (e = w0 + rm - rc, the disc
+        # eccentricity): rc >= (w0 + rm) s / (1 + s), s = sin(gamma); below it there is no disc
+        s = math.sin(min(wrap_angle, math.pi / 2))
+        lo = max(rm - 20 * w0, (w0 + rm) * s / (1 + s) * (1 + 1e-9))
+        hi = rm + w0 - 1e-9
+        m_lo, m_hi = (mean(lo), mean(hi)) if lo < hi else (math.nan, math.nan)
+        if not (math.isfinite(m_lo) and math.isfinite(m_hi)) or m_lo * m_hi > 0:
             raise parameter_error(
                 "wave_generator",
                 "wrap_angle",

@@ -13,7 +13,7 @@ def section_displacements(cup: CupParams, w0_reference: float) -> list[float]:
     """w0 (mm) of every section, open end first.
 
     * ``straight``: straight generatrix, w0 proportional to the distance l from the diaphragm,
-      ``w0_k = w0_ref l_k / l_ref`` (THEORY 1.3, 2.3); with a pivot at l_p (the generatrix turns
+      ``w0_k = w0_ref l_k / l_ref`` (docs/method.md); with a pivot at l_p (the generatrix turns
       about l_p instead of the diaphragm) ``w0_k = w0_ref (l_k - l_p) / (l_ref - l_p)``.
     * ``table``: the user table of w0 against l, interpolated linearly and scaled so that the
       reference section has ``w0_ref``.

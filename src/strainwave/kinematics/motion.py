@@ -1,4 +1,4 @@
-"""Tooth placement with the circular spline fixed (THEORY 2.2, :mod:`strainwave.conventions`).
+"""Tooth placement with the circular spline fixed (docs/method.md).
 
 The FS tooth with material angle phi is reached at WG angle ``phi_H = -(z1/z2) phi``; a point
 ``p`` of its profile (tooth frame S1) lies in the CS frame at::

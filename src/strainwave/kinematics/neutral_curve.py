@@ -83,7 +83,7 @@ def _polar_frame(
 class FirstOrderCurve(NeutralCurve):
     """First-order (seed) kinematics: ``rho = r_m + w(phi)``, ``psi = phi + v / r_m`` with
     ``v = -int_0^phi w``, and the tooth axis turned by ``mu = -arctan(w' / (r_m + w))`` from the
-    radius vector (THEORY 2.1): ``nu = psi + mu``."""
+    radius vector (docs/method.md): ``nu = psi + mu``."""
 
     shape: ShapeFunction
     w0: float
@@ -108,7 +108,7 @@ class ExactCurve(NeutralCurve):
     """Exact inextensible kinematics: the curve is ``rho(psi) = r_m + w0 f(psi)`` in polar form
     and the material angle follows the arc length, ``r_m phi = int_0^psi sqrt(rho^2 + rho'^2)``.
 
-    The material angle is the arc length over r_m exactly (THEORY 2.1).  The shape itself is not
+    The material angle is the arc length over r_m exactly (docs/method.md).  The shape itself is not
     exactly inextensible: its length exceeds 2 pi r_m by the relative ``stretch`` (about
     (w0/r_m)^2 = 1e-4 for the seed), which is reported as its inextensibility error; over the
     meshing zone (|phi| < 15 deg) it shifts a tooth by < 0.1 um.  The normal is that of the curve.

@@ -41,7 +41,7 @@ class ShapeFunction:
 
 @dataclass(frozen=True)
 class Cos2Shape(ShapeFunction):
-    """``f = cos(n phi)`` (n = 2: the ideal double-wave shape, THEORY 2.4)."""
+    """``f = cos(n phi)`` (n = 2: the ideal double-wave shape, docs/method.md)."""
 
     waves: int = 2
 
@@ -63,7 +63,7 @@ class Cos2Shape(ShapeFunction):
 
 @dataclass(frozen=True)
 class FourRollerShape(ShapeFunction):
-    """Four equal rollers at +-beta and pi +- beta on an inextensible ring (THEORY 1.5).
+    """Four equal rollers at +-beta and pi +- beta on an inextensible ring (docs/method.md).
 
     Closed form of the ring theory, normalised so that f(0) = 1 on the major axis (midway between
     the two rollers of a pair).  For 0 <= phi <= beta::

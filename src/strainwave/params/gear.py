@@ -77,7 +77,7 @@ class GearParams:
     rim_thickness : float or None, mm
         Wall thickness below the FS tooth root; used only when ``neutral_radius`` is None.
     flexspline_form_radius : float or None, mm
-        Lowest radius of the FS active involute flank.  None: ``rf1 + 0.2 m`` (THEORY 1.6).
+        Lowest radius of the FS active involute flank.  None: ``rf1 + 0.2 m`` (docs/method.md).
     circular_spline_tip_radius, circular_spline_root_radius : float or None, mm
         ra2 and rf2 of the **reference** section.  None: from the fitted (standard) x2 of each
         section, ``ra2 = ra1 - (x1 - x2) m`` and ``rf2 = r2 + (x2 + ha* + c*) m``.

@@ -254,6 +254,27 @@ def _pairs(r: DesignResult) -> list[Check]:
     ]
 
 
+def _kinematics(r: DesignResult) -> list[Check]:
+    """SW-KIN-001: the kinematics model spread against half the meshing threshold."""
+    spreads = [(s.kinematics_spread["spread"], s.index) for s in r.sections if s.kinematics_spread]
+    if not spreads:
+        return []
+    v, k = max(spreads)
+    other = r.sections[0].kinematics_spread["model"].replace("_", "-")
+    used = r.params.analysis.kinematics.value.replace("_", "-")
+    limit = 0.5 * r.params.analysis.backlash_threshold
+    return [
+        Check(
+            "SW-KIN-001",
+            "pass" if v < limit else "warning",
+            "kinematics model spread",
+            f"{other} kinematics would move the flank by {_um(v)} in section {k}; the design "
+            f"uses {used} ({'below' if v < limit else 'above'} half the meshing threshold, "
+            f"{_um(limit)})",
+        )
+    ]
+
+
 def design_checks(result: DesignResult) -> list[Check]:
     """Every check derived from the result, in a fixed order."""
     return (
@@ -263,4 +284,5 @@ def design_checks(result: DesignResult) -> list[Check]:
         + _theta2(result)
         + _fit(result)
         + _pairs(result)
+        + _kinematics(result)
     )

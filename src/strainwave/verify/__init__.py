@@ -86,7 +86,9 @@ def _case_four_roller() -> list[CaseResult]:
             "1",
             "series truncated at n = 8000 (error ~ n^-3)",
         ),
-        CaseResult("four-roller beta = 30 deg vs THEORY table (0/30/45/90 deg)", worst, 5e-5, "1"),
+        CaseResult(
+            "four-roller beta = 30 deg vs reference table (0/30/45/90 deg)", worst, 5e-5, "1"
+        ),
     ]
 
 
