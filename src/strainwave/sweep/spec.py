@@ -1,0 +1,608 @@
+"""SPEC files: which base design, which parameters to vary, what to collect.
+
+A SPEC is TOML (``docs/sweep.md``)::
+
+    base = "seed-L80"          # a preset name, or a design file (relative to the SPEC)
+
+    [set]                      # optional: fixed changes to the base, by TOML key
+    "analysis.backlash_step_deg" = 0.1
+
+    [vary]                     # the full grid over every key (first key slowest)
+    "wave_generator.deformation_coefficient" = [0.95, 1.0, 1.05]
+    "cup.cup_length_mm" = { start = 50.0, stop = 80.0, step = 10.0 }
+
+    [sample]                   # quasi-random points (crossed with the [vary] grid)
+    method = "lhs"             # "lhs" (Latin hypercube) or "sobol"
+    n = 16
+    seed = 0
+    "gear.circular_spline_tip_radius_mm" = [51.65, 51.80]
+
+    [collect]                  # optional, see strainwave.sweep.worker.DEFAULT_FIELDS
+    fields = ["sections.*.theta2_deg", "meshing_zone_deg"]
+    checks = true
+
+Everything is checked before any design is computed: every key must be a design parameter of
+the field spec (with a did-you-mean) that the base design uses; values must have the key's
+type and lie in its static range; lists must not be empty; ranges need a non-zero step that
+moves from start towards stop; ``n`` must be positive.  A combination of values that only
+fails the cross-field checks of the ``...Params`` classes is not a SPEC error: it becomes a
+row with status ``InputError`` (grid corners can be invalid).
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+import hashlib
+import itertools
+import json
+import math
+import tomllib
+import warnings
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError, StrainwaveError
+from ..params import spec as fspec
+from ..params.spec import Field
+
+__all__ = [
+    "SweepSpec",
+    "Point",
+    "Collect",
+    "load_spec",
+    "parse_spec",
+    "read_spec_source",
+    "example_names",
+    "example_text",
+    "MAX_DESIGNS",
+]
+
+#: The most designs one SPEC may expand to (a typo such as ``step = 0.0001`` is refused
+#: instead of queueing millions of designs).
+MAX_DESIGNS = 100_000
+#: Significant digits of range and sample values (``0.30000000000000004`` -> ``0.3``).
+VALUE_DIGITS = 12
+SAMPLE_METHODS = ("lhs", "sobol")
+_TOP_KEYS = ("base", "set", "vary", "sample", "collect")
+_RANGE_KEYS = ("start", "stop", "step", "num")
+
+
+@dataclass(frozen=True)
+class Collect:
+    """What a worker returns besides the derived figures: result paths and the checks."""
+
+    fields: tuple[str, ...]
+    checks: bool = True
+
+    def signature(self) -> str:
+        """A short hash of what is collected (and the strainwave version): journal rows
+        computed with another selection or another version are not reused."""
+        from .. import __version__
+
+        text = json.dumps([list(self.fields), self.checks, __version__])
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class Point:
+    """One design of a sweep.
+
+    ``values``: the varied keys and their values (TOML units) as they appear as columns;
+    ``design``: the canonical design dict a worker receives (None if the combination is not a
+    valid design, then ``error`` holds ``(class name, message)``); ``design_hash``: the
+    SHA-256 of the canonical design (:func:`strainwave.io.canonical.design_key`).
+    """
+
+    values: dict[str, Any]
+    design_hash: str
+    design: dict[str, Any] | None
+    error: tuple[str, str] | None = None
+
+
+@dataclass
+class SweepSpec:
+    """A parsed and expanded SPEC."""
+
+    source: str
+    text: str
+    base_label: str
+    base: dict[str, Any]
+    keys: list[str]
+    points: list[Point]
+    collect: Collect
+    duplicates: int = 0
+    grid_keys: list[str] = field(default_factory=list)
+    sample_keys: list[str] = field(default_factory=list)
+
+
+# --- reading --------------------------------------------------------------------------------
+
+
+def example_names() -> list[str]:
+    """Names of the built-in SPECs (``strainwave sweep --example NAME``)."""
+    files = resources.files("strainwave.sweep") / "presets"
+    return sorted(f.name[:-5] for f in files.iterdir() if f.name.endswith(".toml"))
+
+
+def example_text(name: str) -> str:
+    """The text of a built-in SPEC."""
+    names = example_names()
+    if name not in names:
+        close = difflib.get_close_matches(name, names, n=1, cutoff=0.5)
+        hint = f"did you mean {close[0]!r}?" if close else f"valid examples: {', '.join(names)}"
+        raise InputError("--example", f"unknown example {name!r}; {hint}")
+    path = resources.files("strainwave.sweep") / "presets" / f"{name}.toml"
+    return path.read_text(encoding="utf-8")
+
+
+def read_spec_source(path: str | None, example: str | None) -> tuple[str, str, Path]:
+    """``(text, source name, base_dir)`` of a SPEC file or a built-in example."""
+    if path is not None and example:
+        raise InputError("SPEC", f"give either SPEC ({path!r}) or --example {example}, not both")
+    if example:
+        return example_text(example), f"example {example}", Path(".")
+    if not path:
+        raise InputError("SPEC", "give a SPEC.toml file or --example NAME (see docs/sweep.md)")
+    p = Path(path)
+    try:
+        raw = p.read_bytes()
+    except OSError as exc:
+        raise InputError(str(p), f"cannot read: {exc.strerror}") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise InputError(str(p), "not UTF-8 text") from None
+    return text, str(p), p.parent
+
+
+def load_spec(path: str | None, example: str | None = None) -> SweepSpec:
+    """Read, check and expand a SPEC file (or a built-in example)."""
+    text, source, base_dir = read_spec_source(path, example)
+    return parse_spec(text, source, base_dir)
+
+
+def parse_toml(text: str, source: str) -> dict[str, Any]:
+    """The TOML document of a SPEC (an InputError naming the file if it is not TOML)."""
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(source, f"not valid TOML: {exc}") from None
+
+
+# --- the base design ------------------------------------------------------------------------
+
+
+def _selection(d: dict[str, Any]) -> dict[str, str]:
+    out = {}
+    for key in ("gear.tooth_profile", "wave_generator.shape", "cup.coning"):
+        v = get_key(d, key)
+        out[key] = v if isinstance(v, str) else str(fspec.field(key).default)
+    return out
+
+
+def get_key(d: dict[str, Any], key: str) -> Any:
+    """The value at TOML key path ``key`` of a design dict (None if absent)."""
+    f = fspec.field(key)
+    node: Any = d
+    for part in f.table.split(".") if f.table else []:
+        node = node.get(part) if isinstance(node, dict) else None
+    return node.get(f.name) if isinstance(node, dict) else None
+
+
+def set_key(d: dict[str, Any], key: str, value: Any) -> None:
+    """Set TOML key path ``key`` of a design dict (creating its tables)."""
+    f = fspec.field(key)
+    node = d
+    for part in f.table.split(".") if f.table else []:
+        node = node.setdefault(part, {})
+    node[f.name] = value
+
+
+def _drop_unused(d: dict[str, Any], keep: set[str]) -> None:
+    """Remove the keys the design's tooth form / shape / coning law no longer uses (a changed
+    selector), except those in ``keep`` (given explicitly: the loader then names them)."""
+    sel = _selection(d)
+    for f in fspec.fields():
+        if f.key in keep or f.used_with(sel):
+            continue
+        node: Any = d
+        for part in f.table.split(".") if f.table else []:
+            node = node.get(part) if isinstance(node, dict) else None
+        if isinstance(node, dict):
+            node.pop(f.name, None)
+    gear = d.get("gear")
+    if isinstance(gear, dict) and gear.get("dcta") == {}:
+        del gear["dcta"]
+
+
+def with_values(base: dict[str, Any], values: dict[str, Any]) -> dict[str, Any]:
+    """A copy of the design dict ``base`` with ``values`` (TOML key -> TOML value) set."""
+    d = copy.deepcopy(base)
+    for k, v in values.items():
+        set_key(d, k, v)
+    _drop_unused(d, set(values))
+    return d
+
+
+def load_base(data: dict[str, Any], source: str, base_dir: Path) -> tuple[str, dict[str, Any]]:
+    """``(label, canonical design dict)`` of the SPEC's ``base`` with ``[set]`` applied."""
+    from ..io.canonical import params_to_dict
+    from ..io.config import load_config, load_preset, preset_names
+
+    base = data.get("base")
+    if base is None:
+        raise InputError(
+            f"{source}: base", 'is required: a preset name (base = "seed-L80") or a design file'
+        )
+    if not isinstance(base, str) or not base:
+        raise InputError(f"{source}: base", f"must be a preset name or a file, got {base!r}")
+    names = preset_names()
+    if base in names:
+        params = load_preset(base)
+    else:
+        path = Path(base) if Path(base).is_absolute() else base_dir / base
+        if not path.is_file():
+            close = difflib.get_close_matches(base, names, n=1, cutoff=0.5)
+            hint = f"; did you mean the preset {close[0]!r}?" if close else ""
+            raise InputError(
+                f"{source}: base", f"{base!r} is neither a preset nor a design file{hint}"
+            )
+        params = load_config(path)
+    d = params_to_dict(params)
+    fixed = flatten_keys(data.get("set", {}), f"{source}: [set]")
+    sel = _selection(with_values(d, {k: v for k, v in fixed.items() if _is_selector(k)}))
+    for key, value in fixed.items():
+        f = check_key(key, f"{source}: [set]", sel, allow_any_kind=True)
+        if f.kind in ("int", "float"):
+            check_value(f, value, f"{source}: [set]")
+    if fixed:
+        d = with_values(d, fixed)
+        _validate(d, f"{source}: [set]")
+    return base, d
+
+
+def _is_selector(key: str) -> bool:
+    return key in ("gear.tooth_profile", "wave_generator.shape", "cup.coning")
+
+
+def _validate(d: dict[str, Any], where: str) -> None:
+    from ..io.config import params_from_dict
+
+    try:
+        params_from_dict(d)
+    except InputError as exc:
+        raise InputError(where, f"the base design is not valid: {exc}") from None
+
+
+# --- keys and values ------------------------------------------------------------------------
+
+
+def flatten_keys(table: Any, where: str, *, ranges: bool = False) -> dict[str, Any]:
+    """``{TOML key path: value}`` of a SPEC table: quoted keys (``"cup.cup_length_mm"``) or
+    nested tables (``[vary.cup]``), stopping at design parameters."""
+    if not isinstance(table, dict):
+        raise InputError(where, f"must be a table, got {type(table).__name__} {table!r}")
+    out: dict[str, Any] = {}
+    known = {f.key for f in fspec.fields()}
+
+    def walk(node: dict[str, Any], prefix: str) -> None:
+        for k, v in node.items():
+            path = f"{prefix}{k}"
+            is_range = ranges and isinstance(v, dict) and set(v) <= set(_RANGE_KEYS) and v
+            if path in known or not isinstance(v, dict) or is_range:
+                out[path] = v
+            else:
+                walk(v, f"{path}.")
+
+    walk(table, "")
+    return out
+
+
+def check_key(
+    key: str, where: str, selection: dict[str, str], *, allow_any_kind: bool = False
+) -> Field:
+    """The field of a SPEC key: a design parameter the base design uses (did-you-mean)."""
+    try:
+        f = fspec.field(key)
+    except KeyError:
+        keys = [g.key for g in fspec.fields()]
+        close = difflib.get_close_matches(key, keys, n=1, cutoff=0.6)
+        hint = f"; did you mean {close[0]!r}?" if close else " (see strainwave examples --show)"
+        raise InputError(f'{where} "{key}"', f"not a design parameter{hint}") from None
+    unmet = f.unmet(selection)
+    if unmet is not None:
+        selector, allowed = unmet
+        want = " or ".join(f'"{a}"' for a in allowed)
+        raise InputError(
+            f'{where} "{key}"',
+            f"the base design does not use this key: it applies only with {selector} = {want}, "
+            f'the base has "{selection[selector]}"',
+        )
+    if not allow_any_kind and f.kind in ("pairs", "measured", "file", "str_list"):
+        raise InputError(f'{where} "{key}"', f"a {f.kind} key cannot be varied; set it in base")
+    return f
+
+
+def check_value(f: Field, value: Any, where: str) -> Any:
+    """One value of key ``f`` (TOML units): its type and static range; returns it (a float
+    for float keys, so that ``80`` and ``80.0`` are one column type)."""
+    label = f'{where} "{f.key}"'
+    if f.kind in ("int", "float"):
+        try:
+            fspec.check_range(f, value)
+        except InputError as exc:
+            raise InputError(label, exc.message) from None
+        return float(value) if f.kind == "float" else value
+    if f.kind == "bool":
+        if not isinstance(value, bool):
+            raise InputError(label, f"must be true or false, got {value!r}")
+        return value
+    if not isinstance(value, str):
+        raise InputError(label, f"must be a string, got {type(value).__name__} {value!r}")
+    if f.kind == "enum":
+        try:
+            fspec.check_field(f, value)
+        except InputError as exc:
+            raise InputError(label, exc.message) from None
+    return value
+
+
+def _sig(x: float) -> float:
+    return float(f"{x:.{VALUE_DIGITS}g}")
+
+
+def expand_values(f: Field, raw: Any, where: str) -> list[Any]:
+    """The values of one ``[vary]`` entry: a list, or ``{start, stop, step}`` /
+    ``{start, stop, num}`` (stop included)."""
+    label = f'{where} "{f.key}"'
+    if isinstance(raw, list):
+        if not raw:
+            raise InputError(label, "empty list: give at least one value")
+        return [check_value(f, v, where) for v in raw]
+    if not isinstance(raw, dict):
+        raise InputError(
+            label, f"must be a list of values or {{start, stop, step}}, got {type(raw).__name__}"
+        )
+    if f.kind not in ("int", "float"):
+        raise InputError(label, f"a range needs a numeric key; {f.key} is {f.kind}: give a list")
+    unknown = [k for k in raw if k not in _RANGE_KEYS]
+    if unknown:
+        raise InputError(label, f"unknown range key {unknown[0]!r}; use start, stop, step (or num)")
+    for k in ("start", "stop"):
+        if k not in raw:
+            raise InputError(label, f"a range needs start and stop (missing {k})")
+    if ("step" in raw) == ("num" in raw):
+        raise InputError(label, "a range needs exactly one of step or num")
+    start, stop = (check_value(f, raw[k], where) for k in ("start", "stop"))
+    if "num" in raw:
+        num = raw["num"]
+        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
+            raise InputError(label, f"num must be a positive integer, got {num!r}")
+        if f.kind == "int":
+            raise InputError(label, "an integer key takes step, not num")
+        if num == 1:
+            return [start]
+        return [_sig(start + (stop - start) * i / (num - 1)) for i in range(num)]
+    step = raw["step"]
+    if isinstance(step, bool) or not isinstance(step, int | float) or not math.isfinite(step):
+        raise InputError(label, f"step must be a number, got {step!r}")
+    if f.kind == "int" and not isinstance(step, int):
+        raise InputError(label, f"step of an integer key must be an integer, got {step!r}")
+    if step == 0:
+        raise InputError(label, "step must not be 0")
+    if (stop - start) * step < 0:
+        raise InputError(
+            label,
+            f"step {step:g} moves away from stop: from {start:g} to {stop:g} needs a "
+            f"{'positive' if stop > start else 'negative'} step",
+        )
+    count = math.floor((stop - start) / step + 1e-9) + 1
+    if count > MAX_DESIGNS:
+        raise InputError(label, f"{count} values; at most {MAX_DESIGNS} designs per sweep")
+    if f.kind == "int":
+        return [start + i * step for i in range(count)]
+    return [_sig(start + i * step) for i in range(count)]
+
+
+def _sample(table: dict[str, Any], where: str, sel: dict[str, str]) -> tuple[list[str], list]:
+    """Keys and points of a ``[sample]`` table (scipy.stats.qmc, scrambled, seeded)."""
+    from scipy.stats import qmc
+
+    method = table.get("method", "lhs")
+    if method not in SAMPLE_METHODS:
+        close = difflib.get_close_matches(str(method), SAMPLE_METHODS, n=1, cutoff=0.4)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise InputError(f"{where} method", f"got {method!r}; use 'lhs' or 'sobol'{hint}")
+    n = table.get("n")
+    if n is None:
+        raise InputError(f"{where} n", "is required: the number of points (a positive integer)")
+    if isinstance(n, bool) or not isinstance(n, int) or n <= 0:
+        raise InputError(f"{where} n", f"must be a positive integer, got {n!r}")
+    if n > MAX_DESIGNS:
+        raise InputError(f"{where} n", f"got {n}; at most {MAX_DESIGNS} designs per sweep")
+    seed = table.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise InputError(f"{where} seed", f"must be a non-negative integer, got {seed!r}")
+    bounds = flatten_keys(
+        {k: v for k, v in table.items() if k not in ("method", "n", "seed")}, where
+    )
+    if not bounds:
+        raise InputError(where, 'give at least one key with [low, high], e.g. "x" = [0.9, 1.1]')
+    keys, lows, highs, fields_ = [], [], [], []
+    for key, b in bounds.items():
+        f = check_key(key, where, sel)
+        label = f'{where} "{key}"'
+        if f.kind not in ("int", "float"):
+            raise InputError(label, f"only numeric keys can be sampled ({key} is {f.kind})")
+        if not isinstance(b, list) or len(b) != 2:
+            raise InputError(label, f"must be [low, high], got {b!r}")
+        lo, hi = (check_value(f, v, where) for v in b)
+        if not lo < hi:
+            raise InputError(label, f"low must be below high, got [{lo:g}, {hi:g}]")
+        keys.append(key)
+        lows.append(lo)
+        highs.append(hi)
+        fields_.append(f)
+    if method == "lhs":
+        engine: Any = qmc.LatinHypercube(d=len(keys), seed=seed)
+    else:
+        engine = qmc.Sobol(d=len(keys), scramble=True, seed=seed)
+    with warnings.catch_warnings():  # Sobol balance warning for n not a power of 2
+        warnings.simplefilter("ignore", UserWarning)
+        u = engine.random(n)
+    points = []
+    for row in u:
+        vals = []
+        for f, lo, hi, x in zip(fields_, lows, highs, row, strict=True):
+            if f.kind == "int":
+                vals.append(min(hi, lo + math.floor(float(x) * (hi - lo + 1))))
+            else:
+                vals.append(_sig(lo + float(x) * (hi - lo)))
+        points.append(vals)
+    return keys, points
+
+
+# --- collect --------------------------------------------------------------------------------
+
+
+def parse_collect(table: Any, where: str) -> Collect:
+    """The ``[collect]`` table: ``fields`` (result paths, ``*`` for every section) and
+    ``checks`` (the status of every coded check; default true)."""
+    from .worker import DEFAULT_FIELDS
+
+    if table is None:
+        return Collect(DEFAULT_FIELDS)
+    if not isinstance(table, dict):
+        raise InputError(where, f"must be a table, got {type(table).__name__}")
+    unknown = [k for k in table if k not in ("fields", "checks")]
+    if unknown:
+        raise InputError(f"{where} {unknown[0]}", "unknown key; use fields and checks")
+    checks = table.get("checks", True)
+    if not isinstance(checks, bool):
+        raise InputError(f"{where} checks", f"must be true or false, got {checks!r}")
+    paths = table.get("fields", list(DEFAULT_FIELDS))
+    if not isinstance(paths, list) or not all(isinstance(p, str) for p in paths):
+        raise InputError(f"{where} fields", "must be a list of result paths (strings)")
+    if not paths:
+        raise InputError(f"{where} fields", "empty list: give at least one result path")
+    for p in paths:
+        check_result_path(p, f"{where} fields")
+    return Collect(tuple(paths), checks)
+
+
+def check_result_path(path: str, where: str) -> None:
+    """A dotted path into results.json (``sections.*.theta2_deg``), checked against the
+    results schema as far as the schema names properties (did-you-mean)."""
+    from ..io.results import results_schema
+    from .worker import DERIVED
+
+    if path in DERIVED or path.startswith("checks."):
+        return
+    node: dict[str, Any] = results_schema()
+    parts = path.split(".")
+    for i, part in enumerate(parts):
+        if node.get("type") == "array" and "items" in node:
+            if part != "*" and not (part.isdigit() and int(part) >= 1):
+                raise InputError(
+                    f'{where} "{path}"',
+                    f"{'.'.join(parts[:i])} is a list of sections: use * or a section index",
+                )
+            node = node["items"]
+            continue
+        props = node.get("properties")
+        if props is None:
+            return  # the schema does not describe deeper levels
+        if part not in props:
+            valid = sorted(props) + (sorted(DERIVED) if i == 0 else [])
+            close = difflib.get_close_matches(part, valid, n=1, cutoff=0.6)
+            hint = f"; did you mean {close[0]!r}?" if close else f"; valid: {', '.join(valid)}"
+            raise InputError(f'{where} "{path}"', f"no result field {part!r}{hint}")
+        node = props[part]
+
+
+# --- the SPEC -------------------------------------------------------------------------------
+
+
+def check_top(data: dict[str, Any], source: str, allowed: tuple[str, ...] = _TOP_KEYS) -> None:
+    """Refuse unknown top-level keys and tables of a SPEC (did-you-mean)."""
+    for k in data:
+        if k not in allowed:
+            close = difflib.get_close_matches(k, allowed, n=1, cutoff=0.6)
+            hint = f"; did you mean {close[0]!r}?" if close else f"; valid: {', '.join(allowed)}"
+            raise InputError(f"{source}: {k}", f"unknown SPEC key{hint}")
+
+
+def parse_spec(text: str, source: str = "<spec>", base_dir: Path | None = None) -> SweepSpec:
+    """Check and expand a SPEC (see the module docstring); raises InputError before any work."""
+    data = parse_toml(text, source)
+    check_top(data, source)
+    label, base = load_base(data, source, base_dir or Path("."))
+    sel = _selection(base)
+    fixed = set(flatten_keys(data.get("set", {}), f"{source}: [set]"))
+    grid: dict[str, list[Any]] = {}
+    vary = flatten_keys(data.get("vary", {}), f"{source}: [vary]", ranges=True)
+    for key, raw in vary.items():
+        f = check_key(key, f"{source}: [vary]", sel)
+        grid[key] = expand_values(f, raw, f"{source}: [vary]")
+    s_keys: list[str] = []
+    s_points: list[list[Any]] = [[]]
+    if "sample" in data:
+        if not isinstance(data["sample"], dict):
+            raise InputError(f"{source}: sample", "must be a table [sample]")
+        s_keys, s_points = _sample(data["sample"], f"{source}: [sample]", sel)
+    for key in s_keys:
+        if key in grid:
+            raise InputError(f'{source}: [sample] "{key}"', "is also in [vary]; give it once")
+    for key in [*grid, *s_keys]:
+        if key in fixed:
+            raise InputError(f'{source}: [set] "{key}"', "is also varied; give it once")
+    if not grid and not s_keys:
+        raise InputError(source, "nothing to vary: give a [vary] or a [sample] table")
+    total = math.prod(len(v) for v in grid.values()) * len(s_points)
+    if total > MAX_DESIGNS:
+        raise InputError(source, f"{total} designs; at most {MAX_DESIGNS} per sweep")
+    collect = parse_collect(data.get("collect"), f"{source}: [collect]")
+    keys = [*grid, *s_keys]
+    points: list[Point] = []
+    seen: set[str] = set()
+    dup = 0
+    for combo in itertools.product(*grid.values()):
+        for sp in s_points:
+            values = dict(zip(keys, [*combo, *sp], strict=True))
+            pt = make_point(base, values)
+            if pt.design_hash in seen:
+                dup += 1
+                continue
+            seen.add(pt.design_hash)
+            points.append(pt)
+    return SweepSpec(
+        source=source,
+        text=text,
+        base_label=label,
+        base=base,
+        keys=keys,
+        points=points,
+        collect=collect,
+        duplicates=dup,
+        grid_keys=list(grid),
+        sample_keys=s_keys,
+    )
+
+
+def make_point(base: dict[str, Any], values: dict[str, Any]) -> Point:
+    """The :class:`Point` of ``base`` with ``values``: canonical dict and hash, or the error of
+    an invalid combination (hashed from the dict as given)."""
+    from ..io.canonical import design_key, params_to_dict
+    from ..io.config import params_from_dict
+
+    d = with_values(base, values)
+    try:
+        params = params_from_dict(d)
+    except StrainwaveError as exc:
+        text = json.dumps(d, sort_keys=True, separators=(",", ":"))
+        h = hashlib.sha256(text.encode("utf-8")).hexdigest()
+        return Point(values, h, None, (type(exc).__name__, str(exc)))
+    return Point(values, design_key(params), params_to_dict(params))
