@@ -24,7 +24,7 @@ import numpy as np
 
 from ..conventions import FloatArray
 from ..geometry.involute import inv
-from ..kinematics.motion import tooth_to_cs, wg_angle
+from ..kinematics.motion import tooth_to_cs, tooth_to_cs_xy, wg_angle
 from ..kinematics.neutral_curve import NeutralCurve
 
 __all__ = [
@@ -129,9 +129,9 @@ def backlash_curves(
     fr = type(frame)(
         frame.point[idx], frame.d_point[idx], frame.normal_angle[idx], frame.d_normal_angle[idx]
     )
-    x = tooth_to_cs(fr, phi_h[idx], flank.points(t))  # (k, m, 2)
-    r = np.hypot(x[..., 0], x[..., 1])
-    zeta = np.arctan2(x[..., 0], x[..., 1])
+    xx, yy = tooth_to_cs_xy(fr, phi_h[idx], flank.points(t))  # (k, m) each
+    r = np.hypot(xx, yy)
+    zeta = np.arctan2(xx, yy)
     # which space the tooth sits in: nearest to the tooth's neutral point
     centre = phi_h[idx] + frame.polar_angle[idx]
     space = np.round(centre * z2 / (2 * math.pi))

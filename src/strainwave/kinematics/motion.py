@@ -18,7 +18,7 @@ import numpy as np
 from ..conventions import FloatArray, rotate
 from .neutral_curve import CurveFrame
 
-__all__ = ["gear_ratio", "wg_angle", "tooth_to_cs", "meshing_function"]
+__all__ = ["gear_ratio", "wg_angle", "tooth_to_cs", "tooth_to_cs_xy", "meshing_function"]
 
 
 def gear_ratio(z1: int, z2: int) -> float:
@@ -50,6 +50,19 @@ def tooth_to_cs(frame: CurveFrame, phi_h: FloatArray, points: FloatArray) -> Flo
     c, s = np.cos(ang)[:, None], np.sin(ang)[:, None]
     x, y = points[None, :, 0], points[None, :, 1]
     return np.stack([bx[:, None] + x * c + y * s, by[:, None] - x * s + y * c], axis=-1)
+
+
+def tooth_to_cs_xy(
+    frame: CurveFrame, phi_h: FloatArray, points: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """:func:`tooth_to_cs` as two contiguous ``(n, m)`` coordinate arrays (x, y), the same
+    numbers bit for bit without the interleaved copy (the backlash maps' hot path)."""
+    px, py = frame.point[:, 0], frame.point[:, 1]
+    bx, by = rotate(px, py, phi_h)
+    ang = phi_h + frame.normal_angle
+    c, s = np.cos(ang)[:, None], np.sin(ang)[:, None]
+    x, y = points[None, :, 0], points[None, :, 1]
+    return bx[:, None] + x * c + y * s, by[:, None] - x * s + y * c
 
 
 def tooth_to_cs_pairwise(frame: CurveFrame, phi_h: FloatArray, points: FloatArray) -> FloatArray:
