@@ -40,28 +40,46 @@ class CSProfile(Protocol):
     """What the analysis needs of a CS tooth space (involute or the conjugate itself)."""
 
     @property
-    def tip_radius(self) -> float: ...
+    def tip_radius(self) -> float:
+        """CS tip (inner) circle radius, mm."""
+        ...
 
     @property
-    def root_radius(self) -> float: ...
+    def root_radius(self) -> float:
+        """CS root (outer) circle radius, mm."""
+        ...
 
     @property
-    def base_radius(self) -> float: ...
+    def base_radius(self) -> float:
+        """Base circle radius of the CS involute, mm (nan for a non-involute flank)."""
+        ...
 
     @property
-    def pressure_angle(self) -> float: ...
+    def pressure_angle(self) -> float:
+        """Standard pressure angle alpha0, rad."""
+        ...
 
-    def half_angle(self, radius: FloatArray, side: int) -> FloatArray: ...
+    def half_angle(self, radius: FloatArray, side: int) -> FloatArray:
+        """Half angle eta(R) of the space on flank ``side`` at ``radius`` (rad)."""
+        ...
 
-    def normal_factor(self, radius: FloatArray, side: int) -> FloatArray: ...
+    def normal_factor(self, radius: FloatArray, side: int) -> FloatArray:
+        """Normal distance per unit half angle at ``radius`` (mm/rad)."""
+        ...
 
-    def theta2(self, side: int) -> float: ...
+    def theta2(self, side: int) -> float:
+        """Half angle of the space on flank ``side`` (+1 right, -1 left), rad."""
+        ...
 
     @property
-    def theta2_right(self) -> float: ...
+    def theta2_right(self) -> float:
+        """Half angle of the space on the right flank, rad."""
+        ...
 
     @property
-    def theta2_left(self) -> float: ...
+    def theta2_left(self) -> float:
+        """Half angle of the space on the left flank, rad."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -79,6 +97,7 @@ class CircularSplineProfile:
     pressure_angle: float
 
     def theta2(self, side: int) -> float:
+        """Half angle of the space on flank ``side`` (+1 right, -1 left), rad."""
         return self.theta2_right if side > 0 else self.theta2_left
 
     def normal_factor(self, radius: FloatArray, side: int) -> FloatArray:

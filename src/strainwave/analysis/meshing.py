@@ -24,6 +24,8 @@ __all__ = [
 
 
 def flank_analysis(side: int, j: FloatArray, phi: FloatArray, thr: float) -> FlankAnalysis:
+    """Backlash ``j`` (mm over ``phi``) of one flank side reduced to its meshing and
+    interference intervals and its minimum (threshold ``thr``, mm)."""
     engaged = np.isfinite(j)
     if engaged.any():
         jj = np.where(engaged, j, np.inf)
@@ -86,6 +88,7 @@ def require_working(
 
 
 def meshing_measure(masks: list[np.ndarray], step: float) -> float:
+    """Measure (rad) of the union of the meshing ``masks`` on a grid of ``step`` rad."""
     union = np.zeros_like(masks[0], dtype=bool)
     for m in masks:
         union |= m
@@ -93,6 +96,7 @@ def meshing_measure(masks: list[np.ndarray], step: float) -> float:
 
 
 def pairs_stats(counts: np.ndarray) -> dict[str, float]:
+    """Minimum, maximum and mean of the engaged tooth-pair counts."""
     return {"min": int(counts.min()), "max": int(counts.max()), "mean": float(counts.mean())}
 
 

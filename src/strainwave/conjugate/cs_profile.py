@@ -27,6 +27,9 @@ __all__ = ["involute_cs_profile", "conjugate_section", "merge_nodes", "NODE_MERG
 
 
 def involute_cs_profile(params: DesignParams, data: dict, x2_ref: float) -> CircularSplineProfile:
+    """The fitted involute CS profile of a section: theta2 per flank from the fits in
+    ``data``; tip and root radii from the inputs or the standard relations with the section's
+    shift (moving with ``x2 - x2_ref`` when ``circular_spline_radii_follow_shift``)."""
     geom, gp = params.gear.geometry, params.gear
     x2 = data["x2"]
     shift = (x2 - x2_ref) * geom.module if gp.circular_spline_radii_follow_shift else 0.0

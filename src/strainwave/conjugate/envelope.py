@@ -33,11 +33,17 @@ class Flank(Protocol):
     """A tooth flank in the tooth frame S1: ``points(t)``, ``tangents(t)`` as (n, 2)."""
 
     @property
-    def side(self) -> int: ...
+    def side(self) -> int:
+        """+1 for the right flank (x > 0), -1 for the left."""
+        ...
 
-    def points(self, t: FloatArray) -> FloatArray: ...
+    def points(self, t: FloatArray) -> FloatArray:
+        """Flank points at parameters ``t``, (n, 2) mm in the tooth frame."""
+        ...
 
-    def tangents(self, t: FloatArray) -> FloatArray: ...
+    def tangents(self, t: FloatArray) -> FloatArray:
+        """Unit tangents at parameters ``t``, (n, 2)."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -67,10 +73,12 @@ class EnvelopeResult:
 
     @property
     def radius(self) -> FloatArray:
+        """Distances of the points from the origin, (n,) mm."""
         return np.hypot(self.points[:, 0], self.points[:, 1])
 
     @property
     def angle(self) -> FloatArray:
+        """Angles of the points from +y towards +x, (n,) rad."""
         return np.arctan2(self.points[:, 0], self.points[:, 1])
 
 

@@ -167,10 +167,12 @@ class ConjugateProfile:
 
     @property
     def theta2_right(self) -> float:
+        """Half angle of the space on the right flank, rad."""
         return self.theta2(1)
 
     @property
     def theta2_left(self) -> float:
+        """Half angle of the space on the left flank, rad."""
         return self.theta2(-1)
 
     def normal_factor(self, radius: FloatArray, side: int) -> FloatArray:

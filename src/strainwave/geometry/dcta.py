@@ -213,6 +213,7 @@ class DctaFlank:
         return self.t_min + (self.t_max - self.t_min) * s
 
     def mirrored(self) -> DctaFlank:
+        """The same flank on the other side of the tooth axis."""
         from dataclasses import replace
 
         return replace(self, side=-self.side)

@@ -17,6 +17,7 @@ __all__ = ["GearGeometry", "gear_radii"]
 
 
 def gear_radii(g: GearParams) -> dict[str, float]:
+    """Pitch, root and tip radii (mm) of the FS and the CS pitch radius, from the gear inputs."""
     m = g.module
     r1 = m * g.tooth_count_flexspline / 2.0
     r2 = m * g.tooth_count_circular_spline / 2.0
@@ -78,6 +79,7 @@ class GearGeometry:
 
     @classmethod
     def from_params(cls, g: GearParams) -> GearGeometry:
+        """The derived geometry of gear inputs ``g``."""
         rad = gear_radii(g)
         m = g.module
         a = g.pressure_angle

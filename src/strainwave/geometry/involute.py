@@ -91,6 +91,7 @@ class InvoluteFlank:
         )
 
     def mirrored(self) -> InvoluteFlank:
+        """The same flank on the other side of the tooth axis."""
         return InvoluteFlank(
             self.base_radius,
             self.half_angle,

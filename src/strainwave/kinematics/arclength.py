@@ -39,6 +39,7 @@ class ArcLengthMap:
         self._inverse = CubicSpline(scale * np.asarray(self._arc(q)), q)
 
     def phi_of(self, q: FloatArray) -> FloatArray:
+        """Material angle at curve parameter ``q`` (rad)."""
         k = np.floor(np.asarray(q) / (2 * math.pi))
         r = q - 2 * math.pi * k
         return self.turn * k + self.scale * np.asarray(self._arc(r))

@@ -79,6 +79,7 @@ class EllipticalCamCurve(NeutralCurve):
         return n + self.delta * self.a * self.b / (n * n)
 
     def frame(self, phi: FloatArray) -> CurveFrame:
+        """Point, derivative, normal angle and its derivative at material angles ``phi``."""
         th = self._map.param_of(np.asarray(phi, dtype=float))
         a, b, d = self.a, self.b, self.delta
         s, c = np.sin(th), np.cos(th)
@@ -185,10 +186,12 @@ class TwoDiscShape(ShapeFunction):
         return np.abs(p), np.where(p < 0, -1.0, 1.0)
 
     def value(self, phi: FloatArray, deriv: int = 0) -> FloatArray:
+        """``f = w / w0`` or its ``deriv``-th derivative at material angles ``phi``."""
         q, sgn = self._reduce(phi)
         out = self._w(q, deriv) / self.w0
         return sgn * out if deriv == 1 else out
 
     def integral(self, phi: FloatArray) -> FloatArray:
+        """Integral of ``f`` from 0 to ``phi``."""
         q, sgn = self._reduce(phi)
         return sgn * np.asarray(self._anti(q))

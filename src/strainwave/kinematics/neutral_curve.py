@@ -35,10 +35,12 @@ class CurveFrame:
 
     @property
     def radius(self) -> FloatArray:
+        """Distances of the points from the origin, (n,) mm."""
         return np.hypot(self.point[..., 0], self.point[..., 1])
 
     @property
     def polar_angle(self) -> FloatArray:
+        """Polar angle of the neutral-curve point from +y towards +x, (n,) rad."""
         return np.arctan2(self.point[..., 0], self.point[..., 1])
 
 
@@ -48,6 +50,7 @@ class NeutralCurve:
     neutral_radius: float
 
     def frame(self, phi: FloatArray) -> CurveFrame:  # pragma: no cover
+        """Point, derivative, normal angle and its derivative at material angles ``phi``."""
         raise NotImplementedError
 
     def radial_displacement_range(self, samples: int = 3601) -> tuple[float, float]:
@@ -90,6 +93,7 @@ class FirstOrderCurve(NeutralCurve):
     neutral_radius: float
 
     def frame(self, phi: FloatArray) -> CurveFrame:
+        """Point, derivative, normal angle and its derivative at material angles ``phi``."""
         phi = np.asarray(phi, dtype=float)
         rm, w0 = self.neutral_radius, self.w0
         w = w0 * self.shape.value(phi)
@@ -138,6 +142,7 @@ class ExactCurve(NeutralCurve):
         return self._map.param_of(phi)
 
     def frame(self, phi: FloatArray) -> CurveFrame:
+        """Point, derivative, normal angle and its derivative at material angles ``phi``."""
         psi = self.psi_of_phi(phi)
         w0 = self.w0
         rho = self.neutral_radius + w0 * self.shape.value(psi)
@@ -161,6 +166,7 @@ class RigidCircle(NeutralCurve):
     offset: float
 
     def frame(self, phi: FloatArray) -> CurveFrame:
+        """Point, derivative, normal angle and its derivative at material angles ``phi``."""
         phi = np.asarray(phi, dtype=float)
         rm = self.neutral_radius
         s, c = np.sin(phi), np.cos(phi)

@@ -33,9 +33,11 @@ class ShapeFunction:
     waves: int = 2
 
     def value(self, phi: FloatArray, deriv: int = 0) -> FloatArray:  # pragma: no cover
+        """``f = w / w0`` or its ``deriv``-th derivative at material angles ``phi``."""
         raise NotImplementedError
 
     def integral(self, phi: FloatArray) -> FloatArray:  # pragma: no cover
+        """Integral of ``f`` from 0 to ``phi``."""
         raise NotImplementedError
 
 
@@ -46,6 +48,7 @@ class Cos2Shape(ShapeFunction):
     waves: int = 2
 
     def value(self, phi: FloatArray, deriv: int = 0) -> FloatArray:
+        """``f = w / w0`` or its ``deriv``-th derivative at material angles ``phi``."""
         n = self.waves
         phi = np.asarray(phi, dtype=float)
         if deriv == 0:
@@ -57,6 +60,7 @@ class Cos2Shape(ShapeFunction):
         raise ValueError(f"deriv must be 0, 1 or 2, got {deriv}")
 
     def integral(self, phi: FloatArray) -> FloatArray:
+        """Integral of ``f`` from 0 to ``phi``."""
         n = self.waves
         return np.sin(n * np.asarray(phi, dtype=float)) / n
 
@@ -92,6 +96,7 @@ class FourRollerShape(ShapeFunction):
         return np.abs(p), np.where(p < 0, -1.0, 1.0)
 
     def value(self, phi: FloatArray, deriv: int = 0) -> FloatArray:
+        """``f = w / w0`` or its ``deriv``-th derivative at material angles ``phi``."""
         b = self.beta
         q, sgn = self._reduce(phi)
         a = math.sin(b) + (math.pi / 2 - b) * math.cos(b)
@@ -137,6 +142,7 @@ class FourRollerShape(ShapeFunction):
         return np.where(q <= b, f1(q), i_b + f2(q) - f2(np.asarray(b)))
 
     def integral(self, phi: FloatArray) -> FloatArray:
+        """Integral of ``f`` from 0 to ``phi``."""
         p = np.asarray(phi, dtype=float)
         # G has zero mean over a period, so int_0^phi G is pi-periodic and odd.
         r = np.mod(p, math.pi)
@@ -199,10 +205,12 @@ class TableShape(ShapeFunction):
         self._anti = self._spline.antiderivative()
 
     def value(self, phi: FloatArray, deriv: int = 0) -> FloatArray:
+        """``f = w / w0`` or its ``deriv``-th derivative at material angles ``phi``."""
         p = np.mod(np.asarray(phi, dtype=float), self._period)
         return np.asarray(self._spline(p, deriv)) / self._norm
 
     def integral(self, phi: FloatArray) -> FloatArray:
+        """Integral of ``f`` from 0 to ``phi``."""
         p = np.asarray(phi, dtype=float)
         k = np.floor(p / self._period)
         r = p - k * self._period

@@ -47,6 +47,7 @@ class CaseResult:
 
     @property
     def passed(self) -> bool:
+        """True when the value is within the tolerance."""
         return bool(abs(self.value) <= self.tolerance)
 
 
