@@ -154,10 +154,9 @@ class Executor:
         self, tasks: Sequence[Task], fields: tuple[str, ...], checks: bool, on_row: OnRow
     ) -> None:
         from dask.distributed import as_completed
+        from distributed.scheduler import KilledWorker
 
         from .worker import evaluate
-
-        from distributed.scheduler import KilledWorker
 
         client = self.client
         tag = uuid.uuid4().hex[:8]

@@ -159,6 +159,8 @@ def rows_of(
         row["status"] = r.get("status")
         row["error"] = r.get("error")
         row.update({k: v for k, v in r.items() if k not in ("status", "error")})
+        if row["status"] != "ok":
+            row["feasible"] = False
         out.append(row)
     return out
 
