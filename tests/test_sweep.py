@@ -148,6 +148,7 @@ def test_resume_skips_finished_rows(tmp_path, monkeypatch, capsys):
     assert all(r["status"] == "ok" for r in rows)
 
 
+@pytest.mark.slow  # eight full-resolution designs in a subprocess (~6 s)
 def test_interrupted_sweep_loses_no_finished_row(tmp_path, monkeypatch):
     """SIGINT in the middle: every finished row is in the journal, the rerun computes only
     the rest (full-resolution designs, ~0.6 s each, so the signal lands mid-sweep)."""

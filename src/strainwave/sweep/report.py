@@ -87,8 +87,11 @@ def _response(key: str, qs: list[tuple[str, list[str]]], rows: list[dict[str, An
         ax = fig.add_subplot(nrow, ncol, i + 1)
         for j, c in enumerate(cols):
             color = f"C{j % 10}"
-            pts = [(xv, _num(r.get(c)), f) for xv, r, f in zip(x, rows, feas, strict=True)]
-            pts = [(a, b, f) for a, b, f in pts if a is not None and b is not None]
+            pts: list[tuple[float, float, bool]] = []
+            for xv, r, f in zip(x, rows, feas, strict=True):
+                yv = _num(r.get(c))
+                if xv is not None and yv is not None:
+                    pts.append((xv, yv, f))
             if not pts:
                 continue
             xs = [p[0] for p in pts]

@@ -10,6 +10,7 @@ switched in at once.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 import time
@@ -181,15 +182,16 @@ def run_sweep(
     executor = Executor(workers, scheduler)
     _need_pyarrow()
     out_path = Path(out_dir)
-    out_path.mkdir(exist_ok=True)
     bar = Progress(0, force=bool(progress)) if progress is not False else None
-    with Journal(out_path) as journal:
-        before = sum(
-            journal.get(p.design_hash, spec.collect.signature()) is not None for p in spec.points
-        )
-        with executor:
-            by_hash, computed = evaluate_points(spec.points, spec.collect, executor, journal, bar)
-            where = executor.describe()
+    with contextlib.ExitStack() as stack:
+        stack.enter_context(executor)  # connects / starts the cluster before anything is written
+        out_path.mkdir(exist_ok=True)
+        journal = stack.enter_context(Journal(out_path))  # locked until the tables are in
+        sig = spec.collect.signature()
+        before = sum(journal.get(p.design_hash, sig) is not None for p in spec.points)
+        by_hash, computed = evaluate_points(spec.points, spec.collect, executor, journal, bar)
+        where = executor.describe()
+        executor.__exit__()  # free the workers before the report is drawn
         rows = rows_of(spec.keys, spec.points, by_hash)
         columns = table_columns(spec.keys, rows)
         notes: list[str] = []
