@@ -10,12 +10,12 @@ clearance checks (docs/method.md).  Each step is a function in the room its name
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
+from .analysis.backlash import pitch_offsets
 from .analysis.budget import check_budget
 from .analysis.invariants import check_invariants
 from .analysis.meshing import (
@@ -96,7 +96,7 @@ def design(
     planar = PlanarResult(ref + 1, partial[ref]["profile"], partial[ref]["e2"], partial[ref]["x2"])
 
     # 2. per section: backlash maps against the spatial and the planar CS, and the checks
-    offsets = np.arange(0.0, 2 * math.pi / geom.z1, step)
+    offsets = pitch_offsets(geom.z1, step)
     meshing: list[SectionMeshing] = []
     sections: list[SectionResult] = []
     for k, data in enumerate(partial):

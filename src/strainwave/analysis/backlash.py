@@ -218,6 +218,16 @@ def intervals_where(mask: np.ndarray, phi: FloatArray) -> list[tuple[float, floa
     return [(float(phi[a]), float(phi[b])) for a, b in zip(starts, ends, strict=True)]
 
 
+def pitch_offsets(z1: int, step: float) -> FloatArray:
+    """Material angles of tooth 0 over one FS pitch ``2 pi / z1`` in steps of ``step`` (rad),
+    the pitch itself excluded (it repeats offset 0): ``round(pitch / step)`` offsets.
+
+    ``np.arange(0, pitch, step)`` would add a repeat when ``pitch / step`` rounds just above an
+    integer (36.00000000000001 for a triple-wave seed drive)."""
+    n = max(1, int(round(2 * math.pi / z1 / step)))
+    return np.arange(n) * step
+
+
 def engaged_pairs(
     meshing: np.ndarray, phi: FloatArray, z1: int, waves: int, offsets: FloatArray
 ) -> np.ndarray:

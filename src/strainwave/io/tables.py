@@ -16,10 +16,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.backlash import engaged_pairs
+from ..analysis.backlash import engaged_pairs, pitch_offsets
 from ..analysis.meshing import meshing_mask
 from ..design import DesignResult
 from ..kinematics.motion import wg_angle
+from ..kinematics.section import wg_angle_grid
 
 __all__ = [
     "SECTION_COLUMNS",
@@ -189,12 +190,10 @@ def engaged_pairs_table(result: DesignResult) -> tuple[np.ndarray, dict[str, np.
     """
     g = result.geometry
     phi = result.phi
-    # the design's step, the same float expression as in design(): phi[1] - phi[0] differs in
-    # the last bit and np.arange then adds a 37th offset (= one pitch, a repeat of offset 0)
-    half = math.pi / g.wave_count
-    step = 2 * half / phi.size
+    # the design's own grid (the same step and offsets as design())
+    _, step = wg_angle_grid(g.wave_count, result.params.analysis.backlash_step)
     thr = result.params.analysis.backlash_threshold
-    offsets = np.arange(0.0, 2 * math.pi / g.z1, step)
+    offsets = pitch_offsets(g.z1, step)
     counts: dict[str, np.ndarray] = {}
     for design_name, attr in (("spatial", "flanks"), ("planar", "planar_flanks")):
         per = []

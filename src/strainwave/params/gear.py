@@ -185,9 +185,10 @@ class GearParams:
                 "circular_spline_tip_radius",
                 self.circular_spline_tip_radius,
                 g["r2"] * math.cos(self.pressure_angle),
-                None,
+                g["r2"] + 10 * self.module,
                 lo_open=True,
-                reason="the CS tip circle must lie outside the CS base circle",
+                reason="the CS tip circle must lie outside the CS base circle and within 10 "
+                "modules of the pitch circle",
             )
         if self.circular_spline_root_radius is not None:
             lo = self.circular_spline_tip_radius if self.circular_spline_tip_radius else g["r2"]
@@ -196,9 +197,10 @@ class GearParams:
                 "circular_spline_root_radius",
                 self.circular_spline_root_radius,
                 lo,
-                None,
+                g["r2"] + 10 * self.module,
                 lo_open=True,
-                reason="the CS root circle must lie outside its tip circle",
+                reason="the CS root circle must lie outside its tip circle and within 10 modules "
+                "of the pitch circle",
             )
 
     @property
