@@ -121,20 +121,21 @@ class SweepSpec:
 # --- reading --------------------------------------------------------------------------------
 
 
-def example_names() -> list[str]:
-    """Names of the built-in SPECs (``strainwave sweep --example NAME``)."""
-    files = resources.files("strainwave.sweep") / "presets"
+def example_names(kind: str = "sweep") -> list[str]:
+    """Names of the built-in SPECs (``strainwave sweep --example NAME``) or studies
+    (``kind="optimize"``)."""
+    files = resources.files("strainwave.sweep") / "presets" / kind
     return sorted(f.name[:-5] for f in files.iterdir() if f.name.endswith(".toml"))
 
 
-def example_text(name: str) -> str:
-    """The text of a built-in SPEC."""
-    names = example_names()
+def example_text(name: str, kind: str = "sweep") -> str:
+    """The text of a built-in SPEC or study."""
+    names = example_names(kind)
     if name not in names:
         close = difflib.get_close_matches(name, names, n=1, cutoff=0.5)
         hint = f"did you mean {close[0]!r}?" if close else f"valid examples: {', '.join(names)}"
         raise InputError("--example", f"unknown example {name!r}; {hint}")
-    path = resources.files("strainwave.sweep") / "presets" / f"{name}.toml"
+    path = resources.files("strainwave.sweep") / "presets" / kind / f"{name}.toml"
     return path.read_text(encoding="utf-8")
 
 
