@@ -343,6 +343,10 @@ def main(argv: list[str] | None = None) -> int:
         return _main(argv)
 
 
+#: parameters of the library that are command-line options here
+_FLAGS = {"teeth": "--teeth", "wg_angle_deg": "--wg-angle", "preset": "--example"}
+
+
 def _main(argv: list[str] | None) -> int:
     from .errors import DesignError, InputError
 
@@ -358,7 +362,13 @@ def _main(argv: list[str] | None) -> int:
     except SwitchError as exc:
         print(f"strainwave: error: --out: {exc}", file=sys.stderr)
         return EXIT_FAIL
-    except (_Usage, InputError) as exc:
+    except InputError as exc:
+        # the core names its own parameters; the options of this command are the CLI's words
+        flag = _FLAGS.get(exc.parameter)
+        text = f"{flag}: {exc.message}" if flag else str(exc)
+        print(f"strainwave: error: {text}", file=sys.stderr)
+        return EXIT_INPUT
+    except _Usage as exc:
         print(f"strainwave: error: {exc}", file=sys.stderr)
         return EXIT_INPUT
     except DesignError as exc:
