@@ -111,4 +111,10 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     out = sys.stdout
     for line in s.lines:
         out.write(line + "\n")
+    if s.best is None:
+        sys.stderr.write(
+            "strainwave: design error: no feasible design found (see DIR/evaluations.csv)\n"
+        )
+        return 3
+    out.write(f"wrote {Path(args.out) / 'best.toml'} and the Pareto set\n")
     return 0
