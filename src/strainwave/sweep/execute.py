@@ -16,6 +16,7 @@ import logging
 import os
 import re
 import uuid
+import warnings
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -101,23 +102,30 @@ class Executor:
                 try:
                     self.client = Client(self.scheduler, timeout="10s")
                 except (OSError, TimeoutError) as exc:
+                    why = (str(exc) or type(exc).__name__).splitlines()[0]
                     raise InputError(
-                        "--scheduler", f"cannot connect to {self.scheduler}: {exc}"
+                        "--scheduler", f"cannot connect to {self.scheduler}: {why}"
                     ) from None
             else:
-                self.cluster = LocalCluster(
-                    n_workers=self.workers,
-                    threads_per_worker=1,
-                    processes=True,
-                    dashboard_address=None,
-                    silence_logs=logging.ERROR,
-                    host="127.0.0.1",
-                )
+                with warnings.catch_warnings():  # "Port 8787 is already in use": the
+                    # scheduler's HTTP endpoint then takes another port; nothing to report
+                    warnings.filterwarnings("ignore", message="Port .* already in use")
+                    self.cluster = self._local_cluster(LocalCluster)
                 self.client = Client(self.cluster)
         except BaseException:
             self.__exit__()
             raise
         return self
+
+    def _local_cluster(self, cls: Any) -> Any:
+        return cls(
+            n_workers=self.workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+            host="127.0.0.1",
+        )
 
     def __exit__(self, *exc: object) -> None:
         if self.client is not None:
