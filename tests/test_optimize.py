@@ -85,7 +85,7 @@ def test_seed_presets_optimised_to_zero_interference(tmp_path, capsys, preset):
     for s in best["sections"]:
         assert s["interference_intervals_deg"] == [], s["index"]
         assert s["left_flank"]["interference_intervals_deg"] == [], s["index"]
-        assert s["min_backlash_um"] >= -best["inputs"]["backlash_threshold_um"]
+        assert s["min_backlash_um"] >= -0.1 and s["left_flank"]["min_backlash_um"] >= -0.1
     assert best["meshing_zone_deg"]["spatial"] >= base["meshing_zone_deg"]["spatial"]
     print(capsys.readouterr().out)
 

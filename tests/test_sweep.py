@@ -340,3 +340,28 @@ def test_report_has_heat_map_and_responses(tmp_path, capsys):
     # feasible: no interference anywhere (checks off: the checks do not count)
     assert [r["feasible"] for r in rows] == [not r["interference"] for r in rows]
     assert os.path.exists(out / "plots" / "response-cup-cup-length-mm.svg")
+
+
+def test_command_module_imports_no_sweep_engine():
+    code = (
+        "import sys, strainwave.cli as c; c.build_parser(); "
+        "bad = [m for m in sys.modules if m.split('.')[0] in ('dask', 'distributed', 'pyarrow', "
+        "'pymoo', 'matplotlib')]; print(bad); sys.exit(1 if bad else 0)"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_built_in_specs_and_studies_parse():
+    from strainwave.sweep.optimize import load_study
+    from strainwave.sweep.spec import example_names, load_spec
+
+    assert example_names() == ["seed-L80-grid", "seed-L80-threshold"]
+    assert example_names("optimize") == ["seed-L50", "seed-L80"]
+    grid = load_spec(None, "seed-L80-grid")
+    assert len(grid.points) == 15 and all(p.error is None for p in grid.points)
+    thr = load_spec(None, "seed-L80-threshold")
+    assert [p.values["analysis.backlash_threshold_um"] for p in thr.points] == [0.5, 1.0, 2.0, 5.0]
+    for name in ("seed-L80", "seed-L50"):
+        s = load_study(None, name)
+        assert s.base_label == name and s.constraints["interference"] is False
