@@ -11,6 +11,7 @@ clearance checks (docs/method.md).  Each step is a function in the room its name
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -25,12 +26,15 @@ from .analysis.meshing import (
     require_working,
 )
 from .analysis.section import SectionMeshing, analyse_section, meshing_zones, radial_clearance
+from .analysis.variants import chosen_sections, compensation_variants
+from .conjugate.compensation import flexspline_shift_section
 from .conjugate.section import (
     attach_involute_profiles,
     flank_sampling,
     kinematics_spread,
     section_conjugate,
 )
+from .enums import Compensation
 from .geometry.flanks import fs_flanks
 from .kinematics.neutral_curve import NeutralCurve
 from .kinematics.section import (
@@ -94,10 +98,18 @@ def design(
     attach_involute_profiles(params, partial)
     ref = (an.planar_reference_section or (params.cup.reference_index + 1)) - 1
     planar = PlanarResult(ref + 1, partial[ref]["profile"], partial[ref]["e2"], partial[ref]["x2"])
+    # the FS-side compensation: the FS profile shift per section that meets the planar CS
+    shift = None
+    if geom.is_involute:
+        shift = [
+            flexspline_shift_section(params, c, planar.profile, tolerances, f"section {k + 1}")
+            for k, c in enumerate(curves)
+        ]
 
     # 2. per section: backlash maps against the spatial and the planar CS, and the checks
     offsets = pitch_offsets(geom.z1, step)
     meshing: list[SectionMeshing] = []
+    shift_meshing: list[SectionMeshing] = []
     sections: list[SectionResult] = []
     for k, data in enumerate(partial):
         if progress:
@@ -115,6 +127,21 @@ def design(
             sampling.n_backlash,
             an.backlash_threshold,
         )
+        if shift is not None:
+            shift_meshing.append(
+                analyse_section(
+                    curves[k],
+                    shift[k]["full"],
+                    shift[k]["env"],
+                    planar.profile,
+                    planar.profile,
+                    geom,
+                    phi,
+                    offsets,
+                    sampling.n_backlash,
+                    an.backlash_threshold,
+                )
+            )
         wmin, wmax = curves[k].radial_displacement_range()
         rc = radial_clearance(prof, geom, wmin, wmax)
         require_working(k + 1, w0s[k], rc, m.conjugate_interval)
@@ -144,7 +171,18 @@ def design(
         params.cup.circular_spline_outer_radius, [s.profile.root_radius for s in sections]
     )
 
-    # 3. over all sections: meshing zones and engaged pairs
+    # 3. the three compensations side by side; the chosen one is the result
+    sm = shift_meshing if shift is not None else None
+    variants = compensation_variants(sections, meshing, shift, sm, planar, geom.x1, step)
+    choice = params.cup.compensation
+    sections, meshing = chosen_sections(choice, sections, meshing, shift, sm, planar)
+    if choice is not Compensation.CIRCULAR_SPLINE:  # the planar CS's radii
+        for k, s in enumerate(sections):
+            rc = radial_clearance(s.profile, geom, *curves[k].radial_displacement_range())
+            require_working(k + 1, s.w0, rc, s.conjugate_interval)
+            sections[k] = replace(s, radial_clearance=rc)
+
+    # 4. over all sections: meshing zones and engaged pairs
     if progress:
         progress(2 * n, 2 * n, "done")
     result = DesignResult(
@@ -158,6 +196,7 @@ def design(
         engaged_pairs_spatial=pairs_stats(np.max([m.pairs_spatial for m in meshing], axis=0)),
         engaged_pairs_planar=pairs_stats(np.max([m.pairs_planar for m in meshing], axis=0)),
         curves=curves,
+        variants=variants,
     )
     check_invariants(result)  # DesignError naming the section and the quantity
     return result

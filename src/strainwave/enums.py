@@ -4,7 +4,14 @@ from __future__ import annotations
 
 from enum import StrEnum
 
-__all__ = ["WaveGeneratorShape", "ToothProfile", "ConingLaw", "Kinematics", "FitMethod"]
+__all__ = [
+    "WaveGeneratorShape",
+    "ToothProfile",
+    "ConingLaw",
+    "Kinematics",
+    "FitMethod",
+    "Compensation",
+]
 
 
 class WaveGeneratorShape(StrEnum):
@@ -45,3 +52,11 @@ class FitMethod(StrEnum):
 
     UNILATERAL = "unilateral"  # no interference, touching the conjugate at one point
     LEAST_SQUARES = "least_squares"  # least squares of the normal deviation (may interfere)
+
+
+class Compensation(StrEnum):
+    """How the coning of the cup is compensated along the axis."""
+
+    CIRCULAR_SPLINE = "circular_spline"  # the spatial CS: its profile varies per section
+    FLEXSPLINE_SHIFT = "flexspline_shift"  # planar CS; the FS profile shift varies per section
+    NONE = "none"  # planar CS and a constant FS: the planar design

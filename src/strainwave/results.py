@@ -18,7 +18,14 @@ from .geometry.gear import GearGeometry
 from .kinematics.neutral_curve import NeutralCurve
 from .params import DesignParams
 
-__all__ = ["FlankAnalysis", "SectionResult", "PlanarResult", "DesignResult"]
+__all__ = [
+    "FlankAnalysis",
+    "SectionResult",
+    "PlanarResult",
+    "VariantSection",
+    "VariantResult",
+    "DesignResult",
+]
 
 
 @dataclass(frozen=True)
@@ -115,6 +122,26 @@ class PlanarResult:
 
 
 @dataclass(frozen=True)
+class VariantSection:
+    """One section of a compensation variant: FS profile shift x1, CS shift x2, both flanks."""
+
+    index: int
+    x1: float
+    x2: float
+    flanks: dict[int, FlankAnalysis] = field(repr=False)
+
+
+@dataclass(frozen=True)
+class VariantResult:
+    """A way of compensating the coning (``circular_spline``, ``flexspline_shift``, ``none``):
+    per-section shifts and backlash, and the meshing zone (rad) of each flank side."""
+
+    name: str
+    meshing_zone: dict[int, float]
+    sections: list[VariantSection]
+
+
+@dataclass(frozen=True)
 class DesignResult:
     """The full spatial design and its planar comparison."""
 
@@ -128,6 +155,9 @@ class DesignResult:
     engaged_pairs_spatial: dict[str, float]
     engaged_pairs_planar: dict[str, float]
     curves: list[NeutralCurve] = field(repr=False)
+    #: the three compensations side by side (``cup.compensation`` names the chosen one, which
+    #: the fields above describe); empty for a non-involute tooth (no FS-side variant)
+    variants: dict[str, VariantResult] = field(default_factory=dict)
 
     def section(self, index: int) -> SectionResult:
         """Section by its 1-based index."""

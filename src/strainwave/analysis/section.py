@@ -16,7 +16,13 @@ from ..results import FlankAnalysis
 from .backlash import CSProfile, backlash_curves, engaged_pairs
 from .meshing import flank_analysis, meshing_mask, meshing_measure
 
-__all__ = ["SectionMeshing", "analyse_section", "radial_clearance", "meshing_zones"]
+__all__ = [
+    "SectionMeshing",
+    "analyse_section",
+    "analyse_flanks",
+    "radial_clearance",
+    "meshing_zones",
+]
 
 
 @dataclass(frozen=True)
@@ -97,3 +103,23 @@ def meshing_zones(meshing: list[SectionMeshing], step: float, side: int) -> dict
         kind: meshing_measure([m.masks[kind][side] for m in meshing], step)
         for kind in ("spatial", "planar")
     }
+
+
+def analyse_flanks(
+    curve: NeutralCurve,
+    full: dict[int, Any],
+    profile: CSProfile,
+    geom: GearGeometry,
+    phi: FloatArray,
+    n_backlash: int,
+    threshold: float,
+) -> tuple[dict[int, FlankAnalysis], dict[int, np.ndarray]]:
+    """Backlash of both flanks ``full`` against one CS ``profile``: {side: FlankAnalysis} and
+    {side: meshing mask over phi} (a compensation variant's section)."""
+    flanks: dict[int, FlankAnalysis] = {}
+    masks: dict[int, np.ndarray] = {}
+    for side in (1, -1):
+        j = backlash_curves(curve, full[side], phi, geom.z1, geom.z2, [profile], n_backlash)[0]
+        flanks[side] = flank_analysis(side, j, phi, threshold)
+        masks[side] = meshing_mask(j, threshold)
+    return flanks, masks

@@ -17,10 +17,11 @@ from scipy.interpolate import PchipInterpolator
 
 from ..conventions import FloatArray
 from ..errors import GeometryError
-from ..kinematics.motion import tooth_to_cs, wg_angle
+from ..conventions import rotate
+from ..kinematics.motion import wg_angle
 from ..kinematics.neutral_curve import NeutralCurve
 
-__all__ = ["ConjugateProfile", "swept_flank"]
+__all__ = ["ConjugateProfile", "SweptFlank", "swept_flank"]
 
 
 def swept_flank(
@@ -36,88 +37,162 @@ def swept_flank(
 
     Returns ``(eta, reached)``: the largest angle towards the flank side reached at each radius
     (rad; refined by a parabola through the best sample and its neighbours in phi) and a mask
-    of the radii the flank reaches at all.
+    of the radii the flank reaches at all.  :class:`SweptFlank` does the same and keeps the
+    placed flanks for further radii.
     """
-    radii = np.asarray(radii, dtype=float)
-    z = _zeta_rows(curve, flank, z1, z2, phi, radii, flank_samples)
-    best = np.argmax(z, axis=0)
-    cols = np.arange(radii.size)
-    eta = z[best, cols]
-    reached = np.isfinite(eta)
-    # refine each radius on finer local phi grids around its best sample (the maximum can sit
-    # between samples, e.g. where only a narrow range of positions reaches that radius)
-    phi_best = phi[best]
-    width = float(np.max(np.diff(phi))) if phi.size > 1 else 1e-3
-    for _ in range(3):
-        offs = np.linspace(-width, width, 21)
-        cand = phi_best[reached][:, None] + offs[None, :]  # (k, 21)
-        zz = np.full(cand.shape, -np.inf)
-        rr = radii[reached]
-        for j in range(cand.shape[1]):
-            zz[:, j] = _zeta_at(curve, flank, z1, z2, cand[:, j], rr, flank_samples)
-        k = np.argmax(zz, axis=1)
-        better = zz[np.arange(k.size), k]
-        upd = better > eta[reached]
+    return SweptFlank(curve, flank, z1, z2, phi, flank_samples).boundary(radii)
+
+
+class SweptFlank:
+    """One FS flank placed at every position ``phi`` (CS frame, space 0), for
+    :meth:`boundary` at any radii.
+
+    The flank is placed whole (``flank_samples`` points, radius and angle) once per position,
+    at construction, and checked to be radially monotone.  The local refinement of
+    :meth:`boundary` evaluates each (position, radius) pair it needs on its own: the bracketing
+    flank samples are found by bisection on the sample index (about a dozen placed points per
+    pair instead of ``flank_samples``) and interpolated exactly as ``np.interp`` does, so the
+    result is bit for bit that of placing every candidate flank whole (the way it was once
+    computed; tests/test_speed_invariance.py keeps that version as the reference).
+    """
+
+    def __init__(
+        self,
+        curve: NeutralCurve,
+        flank: object,
+        z1: int,
+        z2: int,
+        phi: FloatArray,
+        flank_samples: int = 600,
+    ) -> None:
+        self.curve, self.z1, self.z2 = curve, z1, z2
+        self.phi = np.asarray(phi, dtype=float)
+        self.side = int(flank.side)  # type: ignore[attr-defined]
+        t = flank.samples(flank_samples)  # type: ignore[attr-defined]
+        pts = np.asarray(flank.points(t), dtype=float)  # type: ignore[attr-defined]
+        self._px = np.ascontiguousarray(pts[:, 0])
+        self._py = np.ascontiguousarray(pts[:, 1])
+        self.r, self.zeta = self._rows(pts)
+
+    def _rows(self, pts: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """(n_phi, n_samples) radius and angle of every placed flank sample."""
+        bx, by, c, s, shift = self._placement(self.phi)
+        x, y = pts[None, :, 0], pts[None, :, 1]
+        c, s = c[:, None], s[:, None]
+        cx = bx[:, None] + x * c + y * s
+        cy = by[:, None] - x * s + y * c
+        r = np.hypot(cx, cy)
+        if np.any(r[:, 1:] <= r[:, :-1]):
+            raise GeometryError("the FS flank is not radially monotone in the CS frame")
+        zeta = np.arctan2(cx, cy)
+        zeta -= shift[:, None]
+        zeta *= self.side
+        return r, zeta
+
+    def _placement(
+        self, phi: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """Per position: the tooth origin (bx, by), cos / sin of the tooth rotation and the angle
+        of the CS space the tooth faces (the terms of
+        :func:`~strainwave.kinematics.motion.tooth_to_cs`)."""
+        frame = self.curve.frame(phi)
+        phi_h = wg_angle(phi, self.z1, self.z2)
+        bx, by = rotate(frame.point[:, 0], frame.point[:, 1], phi_h)
+        ang = phi_h + frame.normal_angle
+        centre = phi_h + frame.polar_angle
+        space = np.round(centre * self.z2 / (2 * math.pi))
+        return bx, by, np.cos(ang), np.sin(ang), (2 * math.pi / self.z2) * space
+
+    def boundary(self, radii: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """``(eta, reached)`` at ``radii`` (see :func:`swept_flank`)."""
+        radii = np.asarray(radii, dtype=float)
+        phi = self.phi
+        z = self._at_rows(radii)
+        best = np.argmax(z, axis=0)
+        eta = z[best, np.arange(radii.size)]
+        reached = np.isfinite(eta)
+        # refine each radius on finer local phi grids around its best sample (the maximum can
+        # sit between samples, e.g. where only a narrow range of positions reaches that radius)
+        phi_best = phi[best]
+        width = float(np.max(np.diff(phi))) if phi.size > 1 else 1e-3
         idx = np.nonzero(reached)[0]
-        eta[idx[upd]] = better[upd]
-        phi_best[idx[upd]] = cand[np.arange(k.size), k][upd]
-        width /= 10.0
-    return eta, reached
+        rr = radii[reached]
+        for _ in range(3):
+            offs = np.linspace(-width, width, 21)
+            cand = phi_best[reached][:, None] + offs[None, :]  # (k, 21)
+            zz = self._at_pairs(cand.ravel(), np.repeat(rr, offs.size)).reshape(cand.shape)
+            k = np.argmax(zz, axis=1)
+            better = zz[np.arange(k.size), k]
+            upd = better > eta[reached]
+            eta[idx[upd]] = better[upd]
+            phi_best[idx[upd]] = cand[np.arange(k.size), k][upd]
+            width /= 10.0
+        return eta, reached
 
+    def _at_rows(self, radii: FloatArray) -> FloatArray:
+        """(n_phi, n_radii) angle of the flank at each radius for each position (-inf: not
+        reached)."""
+        r, zeta = self.r, self.zeta
+        out = np.full((r.shape[0], radii.size), -np.inf)
+        inside = (radii[None, :] >= r[:, :1]) & (radii[None, :] <= r[:, -1:])
+        for i in np.nonzero(inside.any(axis=1))[0]:
+            ok = inside[i]
+            out[i, ok] = np.interp(radii[ok], r[i], zeta[i])
+        return out
 
-def _transform(
-    curve: NeutralCurve, flank: object, z1: int, z2: int, phi: FloatArray, flank_samples: int
-) -> tuple[FloatArray, FloatArray]:
-    side = flank.side  # type: ignore[attr-defined]
-    t = flank.samples(flank_samples)  # type: ignore[attr-defined]
-    frame = curve.frame(phi)
-    phi_h = wg_angle(phi, z1, z2)
-    x = tooth_to_cs(frame, phi_h, flank.points(t))  # type: ignore[attr-defined]
-    r = np.hypot(x[..., 0], x[..., 1])
-    centre = phi_h + frame.polar_angle
-    space = np.round(centre * z2 / (2 * math.pi))
-    zeta = (np.arctan2(x[..., 0], x[..., 1]) - (2 * math.pi / z2) * space[:, None]) * side
-    if np.any(np.diff(r, axis=1) <= 0):
-        raise GeometryError("the FS flank is not radially monotone in the CS frame")
-    return r, zeta
+    def _at_pairs(self, phi: FloatArray, radii: FloatArray) -> FloatArray:
+        """Angle of the flank at ``radii[i]`` for position ``phi[i]`` (-inf: not reached).
 
+        Only the flank samples a pair needs are placed: its first and last (is the radius
+        reached?), those a bisection on the sample index visits, and the bracketing pair,
+        interpolated with the formula of ``np.interp`` (numpy's ``arr_interp``) on the same
+        numbers.  The positions lie within one grid step of the checked ones.
+        """
+        bx, by, c, s, shift = self._placement(phi)
+        px, py = self._px, self._py
+        m = px.size
 
-def _zeta_rows(
-    curve: NeutralCurve,
-    flank: object,
-    z1: int,
-    z2: int,
-    phi: FloatArray,
-    radii: FloatArray,
-    flank_samples: int,
-) -> FloatArray:
-    """(n_phi, n_radii) angle of the flank at each radius for each position (-inf: not reached)."""
-    r, zeta = _transform(curve, flank, z1, z2, phi, flank_samples)
-    return np.stack([_at_radii(r[i], zeta[i], radii) for i in range(phi.size)])
+        def place(j: np.ndarray, rows: np.ndarray) -> tuple[FloatArray, FloatArray]:
+            x, y, cc, ss = px[j], py[j], c[rows], s[rows]
+            return bx[rows] + x * cc + y * ss, by[rows] - x * ss + y * cc
 
-
-def _zeta_at(
-    curve: NeutralCurve,
-    flank: object,
-    z1: int,
-    z2: int,
-    phi: FloatArray,
-    radii: FloatArray,
-    flank_samples: int,
-) -> FloatArray:
-    """Angle of the flank at ``radii[i]`` for position ``phi[i]`` (pairwise; -inf: not reached)."""
-    r, zeta = _transform(curve, flank, z1, z2, phi, flank_samples)
-    return np.array([_at_radii(r[i], zeta[i], radii[i : i + 1])[0] for i in range(phi.size)])
-
-
-def _at_radii(r: FloatArray, zeta: FloatArray, radii: FloatArray) -> FloatArray:
-    """The angle of one placed flank (radially increasing samples) at ``radii``; -inf where the
-    flank does not reach."""
-    out = np.full(radii.size, -np.inf)
-    ok = (radii >= r[0]) & (radii <= r[-1])
-    if ok.any():
-        out[ok] = np.interp(radii[ok], r, zeta)
-    return out
+        pair = np.arange(phi.size)
+        last = np.full(phi.size, m - 1, dtype=np.intp)
+        r_lo = np.hypot(*place(np.zeros(phi.size, dtype=np.intp), pair))
+        r_hi = np.hypot(*place(last, pair))
+        out = np.full(phi.size, -np.inf)
+        ok = (radii >= r_lo) & (radii <= r_hi)
+        rows, rad = pair[ok], radii[ok]
+        lo = np.zeros(rows.size, dtype=np.intp)
+        hi = last[ok]
+        # invariant r[lo] <= R < r[hi] (R == r[-1] is np.interp's end case, below)
+        sel = np.nonzero(hi - lo > 1)[0]
+        while sel.size:
+            mid = (lo[sel] + hi[sel]) // 2
+            right = np.hypot(*place(mid, rows[sel])) <= rad[sel]
+            lo[sel[right]] = mid[right]
+            hi[sel[~right]] = mid[~right]
+            sel = sel[hi[sel] - lo[sel] > 1]
+        x0, y0 = place(lo, rows)
+        x1, y1 = place(lo + 1, rows)
+        r0, r1 = np.hypot(x0, y0), np.hypot(x1, y1)
+        e0 = (np.arctan2(x0, y0) - shift[rows]) * self.side
+        e1 = (np.arctan2(x1, y1) - shift[rows]) * self.side
+        with np.errstate(invalid="ignore", divide="ignore"):
+            slope = (e1 - e0) / (r1 - r0)
+            val = slope * (rad - r0) + e0
+            bad = np.isnan(val)
+            if bad.any():  # np.interp: try the other end, then the flat segment
+                val[bad] = (slope * (rad - r1) + e1)[bad]
+                flat = bad & np.isnan(val) & (e0 == e1)
+                val[flat] = e0[flat]
+        val = np.where(rad == r0, e0, val)
+        end = rad == r_hi[ok]
+        if end.any():
+            xe, ye = place(hi[end], rows[end])
+            val[end] = (np.arctan2(xe, ye) - shift[rows[end]]) * self.side
+        out[ok] = val
+        return out
 
 
 @dataclass(frozen=True)

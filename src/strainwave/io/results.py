@@ -18,7 +18,14 @@ from .. import __version__
 from ..analysis.backlash import CircularSplineProfile, CSProfile
 from ..conjugate.swept import ConjugateProfile
 from ..kinematics.section import section_curve, wg_angle_grid
-from ..results import DesignResult, FlankAnalysis, PlanarResult, SectionResult
+from ..results import (
+    DesignResult,
+    FlankAnalysis,
+    PlanarResult,
+    SectionResult,
+    VariantResult,
+    VariantSection,
+)
 from .canonical import params_to_dict
 from .config import params_from_dict
 
@@ -171,6 +178,8 @@ def result_to_dict(r: DesignResult) -> dict[str, Any]:
         "meshing_zone_deg": {k: _deg(v) for k, v in r.meshing_zone.items()},
         "meshing_zone_left_deg": {k: _deg(v) for k, v in r.meshing_zone_left.items()},
         "engaged_pairs": {"spatial": r.engaged_pairs_spatial, "planar": r.engaged_pairs_planar},
+        "compensation": p.cup.compensation.value,
+        "variants": {name: _variant(v) for name, v in r.variants.items()},
     }
 
 
@@ -217,6 +226,45 @@ def _kinematics_back(d: dict[str, Any]) -> dict[str, Any]:
         "min_gap": {1: _mm(o["min_gap_um"]), -1: _mm(o["min_gap_left_um"])},
         "spread": _mm(d["kinematics_spread_um"]),
     }
+
+
+def _variant(v: VariantResult) -> dict[str, Any]:
+    return {
+        "meshing_zone_deg": _deg(v.meshing_zone[1]),
+        "meshing_zone_left_deg": _deg(v.meshing_zone[-1]),
+        "sections": [
+            {
+                "index": s.index,
+                "x1": round(s.x1, 6),
+                "x2": round(s.x2, 6),
+                "min_backlash_um": _um(s.flanks[1].min_backlash),
+                "mesh_interval_deg": _iv(s.flanks[1].mesh_interval),
+                "left_flank": _flank(s.flanks[-1]),
+                **{
+                    k: v
+                    for k, v in _flank(s.flanks[1]).items()
+                    if k not in ("min_backlash_um", "mesh_interval_deg")
+                },
+            }
+            for s in v.sections
+        ],
+    }
+
+
+def _variant_back(name: str, d: dict[str, Any]) -> VariantResult:
+    return VariantResult(
+        name,
+        {1: math.radians(d["meshing_zone_deg"]), -1: math.radians(d["meshing_zone_left_deg"])},
+        [
+            VariantSection(
+                s["index"],
+                s["x1"],
+                s["x2"],
+                {1: _flank_back(1, s), -1: _flank_back(-1, s["left_flank"])},
+            )
+            for s in d["sections"]
+        ],
+    )
 
 
 def _r15(x: float) -> float:
@@ -357,6 +405,7 @@ def result_from_dict(data: dict[str, Any]) -> DesignResult:
         engaged_pairs_spatial=dict(data["engaged_pairs"]["spatial"]),
         engaged_pairs_planar=dict(data["engaged_pairs"]["planar"]),
         curves=curves,
+        variants={k: _variant_back(k, v) for k, v in data.get("variants", {}).items()},
     )
 
 

@@ -8,7 +8,14 @@ TOML key and a form is generated from it.  Derived gear geometry is in
 
 from __future__ import annotations
 
-from ..enums import ConingLaw, FitMethod, Kinematics, ToothProfile, WaveGeneratorShape
+from ..enums import (
+    Compensation,
+    ConingLaw,
+    FitMethod,
+    Kinematics,
+    ToothProfile,
+    WaveGeneratorShape,
+)
 from .model import (
     AnalysisParams,
     CupParams,
@@ -25,6 +32,7 @@ __all__ = [
     "ConingLaw",
     "Kinematics",
     "FitMethod",
+    "Compensation",
     "DctaParams",
     "GearParams",
     "WaveGeneratorParams",

@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from ..enums import ConingLaw, FitMethod, Kinematics, WaveGeneratorShape
+from ..enums import Compensation, ConingLaw, FitMethod, Kinematics, WaveGeneratorShape
 from ..errors import InputError
 from . import spec
 from ._checks import _d, _err, _range, _validate
@@ -146,6 +146,7 @@ class CupParams:
     table_positions: tuple[float, ...] = ()
     table_w0: tuple[float, ...] = ()
     coning_pivot: float = _d("cup.coning_pivot_mm")
+    compensation: Compensation = Compensation(_d("cup.compensation"))
     circular_spline_outer_radius: float | None = None
 
     def __post_init__(self) -> None:

@@ -26,7 +26,14 @@ from enum import Enum
 from importlib import resources
 from typing import Any
 
-from ..enums import ConingLaw, FitMethod, Kinematics, ToothProfile, WaveGeneratorShape
+from ..enums import (
+    Compensation,
+    ConingLaw,
+    FitMethod,
+    Kinematics,
+    ToothProfile,
+    WaveGeneratorShape,
+)
 from ..errors import InputError
 
 __all__ = [
@@ -170,7 +177,8 @@ def fmt(value: Any) -> str:
 
 
 _ENUMS: dict[str, type[Enum]] = {
-    e.__name__: e for e in (ConingLaw, FitMethod, Kinematics, ToothProfile, WaveGeneratorShape)
+    e.__name__: e
+    for e in (Compensation, ConingLaw, FitMethod, Kinematics, ToothProfile, WaveGeneratorShape)
 }
 
 

@@ -144,8 +144,14 @@ function onEdit(ev) {
     if (ev.type === 'change') upload(row, ev.target);
     return;
   }
-  S.values[row.dataset.key] = readField(row);
+  const value = readField(row);
+  // a text field fires 'change' on blur after its 'input' events: nothing new then
+  if (JSON.stringify(value) === JSON.stringify(S.values[row.dataset.key])) return;
+  S.values[row.dataset.key] = value;
   S.editTime = performance.now();
+  // until the new design is back, the downloads would be of the previous one
+  setStatus('editing', 'editing…');
+  $('#dl-design').setAttribute('aria-disabled', 'true');
   const f = fieldOf(row.dataset.key);
   clearTimeout(timer);
   const wait = (f.selector || ev.type === 'change') ? 0 : 80;
