@@ -353,7 +353,8 @@ def create_app(
         if not isinstance(parts, list) or not parts or any(p not in PARTS for p in parts):
             raise InputError("parts", f"got {parts!r}; valid parts are {', '.join(PARTS)}")
         parts = [p for p in PARTS if p in parts]
-        return jobs.submit_cad(params_to_dict(params), teeth, parts)
+        result, _, _ = designer(params)  # the page's design, from the memo
+        return jobs.submit_cad(result, teeth, parts)
 
     def _job(request: Request) -> Job | None:
         return jobs.get(request.path_params["job_id"])

@@ -8,7 +8,9 @@ worker takes well under a second for a few teeth.
 
 Protocol over two pipes (:class:`multiprocessing.connection.Connection`, tuples):
 
-* parent -> worker: ``("job", job_id, design_dict, teeth, parts, out_dir)``, ``("stop",)``;
+* parent -> worker: ``("job", job_id, result, teeth, parts, out_dir)`` (``result`` the
+  :class:`~strainwave.results.DesignResult` the page shows, pickled: no second design),
+  ``("stop",)``;
 * worker -> parent: ``("ready",)`` once the CAD kernel is imported, then per job
   ``("progress", job_id, done, total, label)``, and ``("done", job_id, meshes, files)`` or
   ``("error", job_id, message)``.  ``meshes`` maps part name -> ``(vertices float32 bytes (n, 3)
@@ -36,30 +38,25 @@ def mesh_deflection(module: float, teeth: int | None) -> float:
 def run_job(
     send: Any,
     job_id: str,
-    design_dict: dict[str, Any],
+    result: Any,
     teeth: int | None,
     parts: list[str],
     out_dir: pathlib.Path,
 ) -> None:
-    """Design, build, mesh and write the STEP file of each part; report through ``send``."""
+    """Build, mesh and write the STEP file of each part of ``result``; report through ``send``."""
     import numpy as np
 
     from ..cad import occ
     from ..cad.command import PART_COLOURS
     from ..cad.solids import build_circular_spline, build_flexspline, build_wave_generator
-    from ..design import design
-    from ..io.config import params_from_dict
 
-    total = 1 + 3 * len(parts)
+    total = 3 * len(parts)
     done = 0
 
     def tick(label: str) -> None:
         send(("progress", job_id, done, total, label))
 
-    tick("designing")
-    params = params_from_dict(design_dict, None)
-    result = design(params)
-    done += 1
+    params = result.params
     outer = params.cup.circular_spline_outer_radius
     meshes: dict[str, Any] = {}
     files: list[str] = []
@@ -112,12 +109,12 @@ def main(conn: Any, send: Any = None) -> None:  # pragma: no cover - runs in the
             return
         if msg[0] == "stop":
             return
-        _, job_id, design_dict, teeth, parts, out_dir = msg
+        _, job_id, result, teeth, parts, out_dir = msg
         if missing:
             out.send(("error", job_id, f"the CAD adapter is not available ({missing})"))
             continue
         try:
-            run_job(out.send, job_id, design_dict, teeth, parts, pathlib.Path(out_dir))
+            run_job(out.send, job_id, result, teeth, parts, pathlib.Path(out_dir))
         except StrainwaveError as exc:
             out.send(("error", job_id, str(exc)))
         except Exception as exc:  # noqa: BLE001 - one line to the page, the job fails

@@ -224,7 +224,8 @@ def error_field(parameter: str) -> str | None:
         if parameter == k or parameter.startswith((k + ".", k + "[")):
             if best is None or len(k) > len(best):
                 best = k
-    return best
+    # the form has no file field: a missing measured file is a missing upload
+    return "wave_generator.measured_data" if best == FILE_KEY else best
 
 
 def error_json(exc: Exception, kind: str) -> dict[str, Any]:

@@ -221,11 +221,11 @@ class JobManager:
                 proc.kill()
                 proc.wait(5)
 
-    def submit_cad(self, design: dict[str, Any], teeth: int | None, parts: list[str]) -> Job:
-        """Queue a CAD job: the parts of ``design`` (a validated design dict)."""
+    def submit_cad(self, result: Any, teeth: int | None, parts: list[str]) -> Job:
+        """Queue a CAD job: the parts of ``result`` (a DesignResult)."""
         job = self._new("cad", teeth=teeth, parts_requested=list(parts))
-        job.total = 1 + 3 * len(parts)
-        job.payload = (design, teeth, list(parts))
+        job.total = 3 * len(parts)
+        job.payload = (result, teeth, list(parts))
         with self._lock:
             if self._cad_thread is None:
                 self._cad_thread = threading.Thread(
@@ -254,13 +254,13 @@ class JobManager:
                 job.finished = time.monotonic()
 
     def _run_cad(self, job: Job) -> None:
-        design, teeth, parts = job.payload
+        result, teeth, parts = job.payload
         job.state, job.started = "running", time.monotonic()
         with self._lock:
             self._ensure_worker()
         if not self._ready:
             job.label = "starting the CAD kernel"
-        self._send.send(("job", job.id, design, teeth, parts, str(job.dir)))
+        self._send.send(("job", job.id, result, teeth, parts, str(job.dir)))
         deadline = time.monotonic() + CAD_TIMEOUT
         while True:
             stop = job.cancel_event.is_set() or self._closing

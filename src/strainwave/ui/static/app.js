@@ -363,7 +363,7 @@ async function startJob(kind, extra, box, onDone) {
     bar.max = job.total; bar.value = job.done;
     label.textContent = `${job.label} (${job.done}/${job.total}, ${job.elapsed_s.toFixed(1)} s)`;
     if (['done', 'error', 'cancelled'].includes(job.state)) break;
-    await new Promise((ok) => setTimeout(ok, 250));
+    await new Promise((ok) => setTimeout(ok, kind === 'cad' ? 100 : 250));
     job = (await api(`/api/jobs/${job.id}`)).job;
     S.job = job;
   }
