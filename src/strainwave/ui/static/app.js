@@ -85,7 +85,7 @@ function buildForm() {
       const row = el('div', { class: 'field', dataset: { key: f.key, kind: f.kind } },
         el('label', { class: 'name', for: 'f-' + f.key.replaceAll('.', '-'), text: f.name, title }),
         el('div', { class: 'row' }, fieldInput(f), el('span', { class: 'unit', text: f.unit }),
-          el('span', { class: 'range', text: f.range })),
+          el('span', { class: 'range', text: f.kind === 'enum' ? '' : f.range })),
         el('div', { class: 'help', text: f.doc }),
         el('div', { class: 'error', role: 'alert' }));
       fs.append(row);
@@ -310,7 +310,7 @@ function renderCurves(res) {
     yaxis: { title: { text: 'j (μm)' }, range: [-10, 60], zeroline: true },
     shapes: [{ type: 'line', xref: 'paper', x0: 0, x1: 1, y0: b.threshold_um, y1: b.threshold_um,
       line: { dash: 'dot', color: '#999', width: 1 } }],
-    hovermode: 'closest', uirevision: 'curves', legend: { orientation: 'h' },
+    hovermode: 'closest', uirevision: 'curves', legend: { orientation: 'h', y: 1.1 },
   };
   Plotly.react('curves', traces, layout, { displaylogo: false, responsive: true });
 }
