@@ -35,6 +35,10 @@ __all__ = ["Status", "Check", "design_checks", "FIT_DEVIATION_WARNING"]
 Status = str  # "pass" | "warning" | "error"
 STATUSES = ("pass", "warning", "error")
 
+RADIAL_CLEARANCE_WARNING = 0.05
+"""Fraction of the module: a radial clearance below 0.05 m (25 um at m = 0.5) is within the
+usual tolerances of the tip and root radii and the WG deflection under load; warn below it."""
+
 FIT_DEVIATION_WARNING = 5e-3
 """mm: a fitted involute further than 5 um from the conjugate costs more backlash than the
 usual CS profile tolerance (IT5-IT6 at m = 0.5 is ~5-8 um); warn above it."""
@@ -69,16 +73,20 @@ def _clearances(r: DesignResult) -> list[Check]:
         "root_to_tip_major_mm": ("SW-RC-002", "FS root to CS tip on the major axis"),
         "tip_to_tip_minor_mm": ("SW-RC-003", "FS tip to CS tip on the minor axis"),
     }
+    # design() refuses a section whose clearance is <= 0 (a DesignError), so what is left to
+    # check is the margin: below RADIAL_CLEARANCE_WARNING x m a manufacturing error of the
+    # radii or a WG deflection under load can close it
+    margin = RADIAL_CLEARANCE_WARNING * r.geometry.module
     for key, (code, title) in names.items():
         vals = [(s.radial_clearance[key], s.index) for s in r.sections]
         v, k = min(vals)
-        status = "pass" if v > 0 else "error"
         out.append(
             Check(
                 code,
-                status,
+                "pass" if v >= margin else "warning",
                 f"radial clearance: {title}",
-                f"smallest {v:.4f} mm in section {k} (must be > 0)",
+                f"smallest {v:.4f} mm in section {k}; warning below {margin:.4f} mm "
+                f"({RADIAL_CLEARANCE_WARNING:g} m)",
             )
         )
     return out
@@ -87,17 +95,7 @@ def _clearances(r: DesignResult) -> list[Check]:
 def _backlash(r: DesignResult) -> list[Check]:
     thr = r.params.analysis.backlash_threshold
     out = []
-    no_conj = [s.index for s in r.sections if any(v is None for v in s.conjugate_interval.values())]
-    out.append(
-        Check(
-            "SW-CI-001",
-            "error" if no_conj else "pass",
-            "conjugate contact",
-            f"no conjugate contact inside the CS tip/root band in sections {no_conj}"
-            if no_conj
-            else "every section has conjugate contact on both flanks",
-        )
-    )
+    # (no conjugate contact in a section is a DesignError of design(): never a check here)
     worst = min(
         (s.flanks[side].min_backlash, s.index, side, s.flanks[side].min_backlash_phi)
         for s in r.sections
