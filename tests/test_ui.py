@@ -322,3 +322,34 @@ def test_strainwave_ui_refuses_a_bad_config_before_serving(tmp_path):
     )
     assert out.returncode == 2
     assert "strainwave: error: gear.module_mm: got 0.01 mm" in out.stderr
+
+
+@pytest.mark.slow
+def test_bundle_job_gives_the_zip_and_a_second_one_can_be_cancelled(server):
+    import io
+    import time
+    import zipfile
+
+    pytest.importorskip("matplotlib")
+    url, _ = server
+
+    def poll(job: dict, timeout: float) -> dict:
+        t = time.monotonic()
+        while job["state"] not in ("done", "error", "cancelled"):
+            assert time.monotonic() - t < timeout, job
+            time.sleep(0.25)
+            with urllib.request.urlopen(f"{url}/api/jobs/{job['id']}", timeout=10) as r:
+                job = json.loads(r.read())["job"]
+        return job
+
+    _, r = _post(url, "/api/jobs", {"kind": "bundle", "values": seed_values()})
+    job = poll(r["job"], 300)
+    assert job["state"] == "done" and job["file"] == "seed-L80-bundle.zip"
+    with urllib.request.urlopen(f"{url}/api/jobs/{job['id']}/file", timeout=30) as resp:
+        names = zipfile.ZipFile(io.BytesIO(resp.read())).namelist()
+    for n in ("input.toml", "results.json", "manifest.json", "report.html", "tables/sections.csv"):
+        assert f"seed-L80/{n}" in names
+    _, r = _post(url, "/api/jobs", {"kind": "bundle", "values": seed_values()})
+    time.sleep(0.5)
+    _post(url, f"/api/jobs/{r['job']['id']}/cancel", {})
+    assert poll(r["job"], 60)["state"] == "cancelled"
