@@ -21,7 +21,7 @@ from ..kinematics.motion import tooth_to_cs, tooth_to_cs_pairwise, wg_angle
 from ..kinematics.neutral_curve import NeutralCurve
 from ..params import DesignParams
 from .envelope import EnvelopeResult
-from .swept import ConjugateProfile, swept_flank
+from .swept import ConjugateProfile, SweptFlank
 
 __all__ = ["involute_cs_profile", "conjugate_section", "merge_nodes", "NODE_MERGE_TOL"]
 
@@ -84,8 +84,11 @@ def conjugate_section(
     radii = radii[(radii >= ra2) & (radii <= rf2)]
     etas: dict[int, FloatArray] = {}
     fits: dict[int, FlankFit] = {}
+    # each flank placed once at every live position (radius and angle of every sample), for the
+    # node radii here and the graded extra radii below
+    swept = {side: SweptFlank(curve, full[side], geom.z1, geom.z2, live) for side in (1, -1)}
     for side in (1, -1):
-        eta, reached = swept_flank(curve, full[side], geom.z1, geom.z2, radii, live)
+        eta, reached = swept[side].boundary(radii)
         if not reached.any():
             raise DesignError("no conjugate contact: the FS flank never reaches the CS flank")
         last = int(np.nonzero(reached)[0].max())
@@ -132,7 +135,7 @@ def conjugate_section(
             ):
                 inside_env |= (extra > a_) & (extra < b_)
             extra = np.unique(extra[~inside_env])
-            ex_eta, ex_ok = swept_flank(curve, full[side], geom.z1, geom.z2, extra, live)
+            ex_eta, ex_ok = swept[side].boundary(extra)
             rr = np.concatenate([radii[out], er, extra[ex_ok]])
             ee = np.concatenate([etas[side][out], ea, ex_eta[ex_ok]])
             nodes_r[side], nodes_e[side] = merge_nodes(rr, ee)

@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
+from scipy.interpolate import PchipInterpolator, PPoly
 
-from ..conventions import FloatArray
+from ..conventions import FloatArray, rotate
 from ..errors import GeometryError
-from ..conventions import rotate
 from ..kinematics.motion import wg_angle
 from ..kinematics.neutral_curve import NeutralCurve
 
@@ -41,6 +41,15 @@ def swept_flank(
     placed flanks for further radii.
     """
     return SweptFlank(curve, flank, z1, z2, phi, flank_samples).boundary(radii)
+
+
+try:  # np.interp's compiled kernel (np.interp is this call after its checks of dtype and shape)
+    from numpy._core.multiarray import interp as _interp
+except ImportError:  # pragma: no cover - another numpy layout
+    _interp = np.interp
+
+_BLOCK = 32768
+"""Placed flank samples per block of rows (a few arrays of this size stay in cache)."""
 
 
 class SweptFlank:
@@ -69,24 +78,31 @@ class SweptFlank:
         self.phi = np.asarray(phi, dtype=float)
         self.side = int(flank.side)  # type: ignore[attr-defined]
         t = flank.samples(flank_samples)  # type: ignore[attr-defined]
-        pts = np.asarray(flank.points(t), dtype=float)  # type: ignore[attr-defined]
+        pts: FloatArray = np.asarray(flank.points(t), dtype=np.float64)  # type: ignore[attr-defined]
         self._px = np.ascontiguousarray(pts[:, 0])
         self._py = np.ascontiguousarray(pts[:, 1])
         self.r, self.zeta = self._rows(pts)
 
     def _rows(self, pts: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """(n_phi, n_samples) radius and angle of every placed flank sample."""
+        """(n_phi, n_samples) radius and angle of every placed flank sample (in blocks of rows
+        that stay in cache; the same numbers as the whole array at once)."""
         bx, by, c, s, shift = self._placement(self.phi)
+        n, m = self.phi.size, pts.shape[0]
         x, y = pts[None, :, 0], pts[None, :, 1]
-        c, s = c[:, None], s[:, None]
-        cx = bx[:, None] + x * c + y * s
-        cy = by[:, None] - x * s + y * c
-        r = np.hypot(cx, cy)
-        if np.any(r[:, 1:] <= r[:, :-1]):
-            raise GeometryError("the FS flank is not radially monotone in the CS frame")
-        zeta = np.arctan2(cx, cy)
-        zeta -= shift[:, None]
-        zeta *= self.side
+        r = np.empty((n, m))
+        zeta = np.empty((n, m))
+        step = max(1, _BLOCK // max(m, 1))
+        for a in range(0, n, step):
+            b = min(n, a + step)
+            cc, ss = c[a:b, None], s[a:b, None]
+            cx = bx[a:b, None] + x * cc + y * ss
+            cy = by[a:b, None] - x * ss + y * cc
+            rb = np.hypot(cx, cy, out=r[a:b])
+            if np.any(rb[:, 1:] <= rb[:, :-1]):
+                raise GeometryError("the FS flank is not radially monotone in the CS frame")
+            zb = np.arctan2(cx, cy, out=zeta[a:b])
+            zb -= shift[a:b, None]
+            zb *= self.side
         return r, zeta
 
     def _placement(
@@ -107,9 +123,9 @@ class SweptFlank:
         """``(eta, reached)`` at ``radii`` (see :func:`swept_flank`)."""
         radii = np.asarray(radii, dtype=float)
         phi = self.phi
-        z = self._at_rows(radii)
-        best = np.argmax(z, axis=0)
-        eta = z[best, np.arange(radii.size)]
+        z = self._at_rows(radii)  # (n_radii, n_phi): each radius's row contiguous for argmax
+        best = np.argmax(z, axis=1)
+        eta = z[np.arange(radii.size), best]
         reached = np.isfinite(eta)
         # refine each radius on finer local phi grids around its best sample (the maximum can
         # sit between samples, e.g. where only a narrow range of positions reaches that radius)
@@ -130,14 +146,22 @@ class SweptFlank:
         return eta, reached
 
     def _at_rows(self, radii: FloatArray) -> FloatArray:
-        """(n_phi, n_radii) angle of the flank at each radius for each position (-inf: not
+        """(n_radii, n_phi) angle of the flank at each radius for each position (-inf: not
         reached)."""
         r, zeta = self.r, self.zeta
-        out = np.full((r.shape[0], radii.size), -np.inf)
-        inside = (radii[None, :] >= r[:, :1]) & (radii[None, :] <= r[:, -1:])
-        for i in np.nonzero(inside.any(axis=1))[0]:
-            ok = inside[i]
-            out[i, ok] = np.interp(radii[ok], r[i], zeta[i])
+        out = np.full((radii.size, r.shape[0]), -np.inf)
+        # radii are reached by a placed flank between its first and last sample
+        first = np.searchsorted(radii, r[:, 0], side="left")
+        last = np.searchsorted(radii, r[:, -1], side="right")
+        if np.all(np.diff(radii) > 0):
+            for i in np.nonzero(last > first)[0]:
+                lo, hi = first[i], last[i]
+                out[lo:hi, i] = _interp(radii[lo:hi], r[i], zeta[i], None, None)
+        else:  # unsorted radii: a mask per position
+            for j in range(r.shape[0]):
+                ok = (radii >= r[j, 0]) & (radii <= r[j, -1])
+                if ok.any():
+                    out[ok, j] = np.interp(radii[ok], r[j], zeta[j])
         return out
 
     def _at_pairs(self, phi: FloatArray, radii: FloatArray) -> FloatArray:
@@ -212,9 +236,18 @@ class ConjugateProfile:
     base_radius: float = math.nan
 
     def _spline(self, side: int) -> PchipInterpolator:
-        return PchipInterpolator(
-            self.radii, self.eta_right if side > 0 else self.eta_left, extrapolate=True
-        )
+        return self._splines[0 if side > 0 else 1]
+
+    def _derivative(self, side: int) -> PPoly:
+        return self._splines[2 if side > 0 else 3]
+
+    @cached_property
+    def _splines(self) -> tuple[PchipInterpolator, PchipInterpolator, PPoly, PPoly]:
+        """The PCHIP flanks (right, left) and their derivatives, built once per profile (the
+        profile is frozen; the same splines as building them on every call)."""
+        right = PchipInterpolator(self.radii, self.eta_right, extrapolate=True)
+        left = PchipInterpolator(self.radii, self.eta_left, extrapolate=True)
+        return right, left, right.derivative(), left.derivative()
 
     def half_angle(self, radius: FloatArray, side: int) -> FloatArray:
         """eta(R) of the flank on ``side`` (rad)."""
@@ -253,5 +286,5 @@ class ConjugateProfile:
     def normal_factor(self, radius: FloatArray, side: int) -> FloatArray:
         """Normal distance per unit angle at R: ``R / sqrt(1 + (R eta'(R))^2)`` (mm/rad)."""
         r = np.asarray(radius, dtype=float)
-        d = np.asarray(self._spline(side).derivative()(r))
+        d = np.asarray(self._derivative(side)(r))
         return r / np.sqrt(1.0 + (r * d) ** 2)

@@ -1,0 +1,197 @@
+"""Speed-ups leave the numbers unchanged: each fast path against the version it replaced.
+
+The reference functions here are the earlier implementations, kept verbatim (renamed), so that
+the fast ones are compared bit for bit on real inputs of the design pipeline; the presets'
+figures are pinned separately in tests/test_golden.py (1e-12 relative).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from strainwave import design, load_preset
+from strainwave.conventions import FloatArray
+from strainwave.errors import GeometryError
+from strainwave.kinematics.motion import tooth_to_cs, wg_angle
+from strainwave.kinematics.neutral_curve import NeutralCurve
+
+# --- the swept CS flank (conjugate/swept.py): every candidate flank placed whole -------------
+
+
+def reference_swept_flank(
+    curve: NeutralCurve,
+    flank: object,
+    z1: int,
+    z2: int,
+    radii: FloatArray,
+    phi: FloatArray,
+    flank_samples: int = 600,
+) -> tuple[FloatArray, FloatArray]:
+    """Boundary of the region swept by one FS flank at ``radii`` (CS frame, space 0).
+
+    Returns ``(eta, reached)``: the largest angle towards the flank side reached at each radius
+    (rad; refined by a parabola through the best sample and its neighbours in phi) and a mask
+    of the radii the flank reaches at all.
+    """
+    radii = np.asarray(radii, dtype=float)
+    z = _zeta_rows(curve, flank, z1, z2, phi, radii, flank_samples)
+    best = np.argmax(z, axis=0)
+    cols = np.arange(radii.size)
+    eta = z[best, cols]
+    reached = np.isfinite(eta)
+    # refine each radius on finer local phi grids around its best sample (the maximum can sit
+    # between samples, e.g. where only a narrow range of positions reaches that radius)
+    phi_best = phi[best]
+    width = float(np.max(np.diff(phi))) if phi.size > 1 else 1e-3
+    for _ in range(3):
+        offs = np.linspace(-width, width, 21)
+        cand = phi_best[reached][:, None] + offs[None, :]  # (k, 21)
+        zz = np.full(cand.shape, -np.inf)
+        rr = radii[reached]
+        for j in range(cand.shape[1]):
+            zz[:, j] = _zeta_at(curve, flank, z1, z2, cand[:, j], rr, flank_samples)
+        k = np.argmax(zz, axis=1)
+        better = zz[np.arange(k.size), k]
+        upd = better > eta[reached]
+        idx = np.nonzero(reached)[0]
+        eta[idx[upd]] = better[upd]
+        phi_best[idx[upd]] = cand[np.arange(k.size), k][upd]
+        width /= 10.0
+    return eta, reached
+
+
+def _transform(
+    curve: NeutralCurve, flank: object, z1: int, z2: int, phi: FloatArray, flank_samples: int
+) -> tuple[FloatArray, FloatArray]:
+    side = flank.side  # type: ignore[attr-defined]
+    t = flank.samples(flank_samples)  # type: ignore[attr-defined]
+    frame = curve.frame(phi)
+    phi_h = wg_angle(phi, z1, z2)
+    x = tooth_to_cs(frame, phi_h, flank.points(t))  # type: ignore[attr-defined]
+    r = np.hypot(x[..., 0], x[..., 1])
+    centre = phi_h + frame.polar_angle
+    space = np.round(centre * z2 / (2 * math.pi))
+    zeta = (np.arctan2(x[..., 0], x[..., 1]) - (2 * math.pi / z2) * space[:, None]) * side
+    if np.any(np.diff(r, axis=1) <= 0):
+        raise GeometryError("the FS flank is not radially monotone in the CS frame")
+    return r, zeta
+
+
+def _zeta_rows(
+    curve: NeutralCurve,
+    flank: object,
+    z1: int,
+    z2: int,
+    phi: FloatArray,
+    radii: FloatArray,
+    flank_samples: int,
+) -> FloatArray:
+    """(n_phi, n_radii) angle of the flank at each radius for each position (-inf: not reached)."""
+    r, zeta = _transform(curve, flank, z1, z2, phi, flank_samples)
+    return np.stack([_at_radii(r[i], zeta[i], radii) for i in range(phi.size)])
+
+
+def _zeta_at(
+    curve: NeutralCurve,
+    flank: object,
+    z1: int,
+    z2: int,
+    phi: FloatArray,
+    radii: FloatArray,
+    flank_samples: int,
+) -> FloatArray:
+    """Angle of the flank at ``radii[i]`` for position ``phi[i]`` (pairwise; -inf: not reached)."""
+    r, zeta = _transform(curve, flank, z1, z2, phi, flank_samples)
+    return np.array([_at_radii(r[i], zeta[i], radii[i : i + 1])[0] for i in range(phi.size)])
+
+
+def _at_radii(r: FloatArray, zeta: FloatArray, radii: FloatArray) -> FloatArray:
+    """The angle of one placed flank (radially increasing samples) at ``radii``; -inf where the
+    flank does not reach."""
+    out = np.full(radii.size, -np.inf)
+    ok = (radii >= r[0]) & (radii <= r[-1])
+    if ok.any():
+        out[ok] = np.interp(radii[ok], r, zeta)
+    return out
+
+
+def _cheap_dcta():
+    p = load_preset("dcta-100-102")
+    return dataclasses.replace(
+        p,
+        analysis=dataclasses.replace(p.analysis, backlash_step=math.radians(0.2)),
+        cup=dataclasses.replace(p.cup, section_count=2, reference_section=None),
+    )
+
+
+def test_swept_flank_bit_for_bit_against_placing_every_candidate_whole(monkeypatch):
+    """Every boundary the DCTA pipeline asks for (node radii and graded extra radii, both
+    flanks, both sections) equals the earlier per-candidate computation exactly."""
+    import strainwave.conjugate.cs_profile as cs_profile
+    from strainwave.conjugate.swept import SweptFlank
+
+    calls = []
+
+    class Recording(SweptFlank):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            self.args = args
+
+        def boundary(self, radii):
+            out = super().boundary(radii)
+            calls.append((self.args, np.array(radii), (out[0].copy(), out[1].copy())))
+            return out
+
+    monkeypatch.setattr(cs_profile, "SweptFlank", Recording)
+    design(_cheap_dcta())
+    assert len(calls) >= 8
+    for (curve, flank, z1, z2, phi), radii, (eta, reached) in calls:
+        ref_eta, ref_reached = reference_swept_flank(curve, flank, z1, z2, radii, phi)
+        assert np.array_equal(reached, ref_reached)
+        assert np.array_equal(eta, ref_eta)  # bit for bit, -inf where not reached
+
+
+def test_swept_flank_unsorted_radii_and_the_public_function():
+    """swept_flank (the one-call form) and unsorted radii give the same numbers."""
+    from strainwave.conjugate.section import flank_sampling
+    from strainwave.conjugate.swept import SweptFlank, swept_flank
+    from strainwave.design import section_curve
+
+    p = _cheap_dcta()
+    g = p.gear.geometry
+    curve = section_curve(p, design(p).sections[0].w0)
+    full = flank_sampling(p).full[1]
+    phi = np.radians(np.linspace(-30.0, 30.0, 301))
+    rng = np.random.default_rng(1)
+    radii = rng.uniform(g.rf1, g.ra1 + 1.0, 40)
+    ref = reference_swept_flank(curve, full, g.z1, g.z2, radii, phi)
+    got = swept_flank(curve, full, g.z1, g.z2, radii, phi)
+    assert np.array_equal(got[1], ref[1]) and np.array_equal(got[0], ref[0])
+    sw = SweptFlank(curve, full, g.z1, g.z2, phi)
+    order = np.argsort(radii)
+    got2 = sw.boundary(radii[order])
+    assert np.array_equal(got2[0], ref[0][order])
+
+
+def test_swept_flank_refuses_a_flank_that_is_not_radially_monotone():
+    from strainwave.conjugate.swept import SweptFlank
+
+    class Folded:
+        side = 1
+
+        def samples(self, n):
+            return np.linspace(0.0, 1.0, n)
+
+        def points(self, t):
+            return np.stack([0.1 * t, 50.0 + np.sin(6.0 * t)], axis=-1)
+
+    from strainwave.design import section_curve
+
+    p = _cheap_dcta()
+    curve = section_curve(p, 1.0)
+    with pytest.raises(GeometryError):
+        SweptFlank(curve, Folded(), 100, 102, np.radians(np.linspace(-5, 5, 11)))
