@@ -102,7 +102,9 @@ def design(
     shift = None
     if geom.is_involute:
         shift = [
-            flexspline_shift_section(params, c, planar.profile, tolerances, f"section {k + 1}")
+            flexspline_shift_section(
+                params, c, planar.profile, tolerances, f"section {k + 1}", partial[k]
+            )
             for k, c in enumerate(curves)
         ]
 

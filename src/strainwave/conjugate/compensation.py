@@ -51,8 +51,12 @@ def flexspline_shift_section(
     planar: CSProfile,
     tolerances: Tolerances,
     label: str,
+    own: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """The FS profile shift of one section that puts it in unilateral contact with ``planar``.
+
+    ``own`` (optional): the section's envelope and fit at the design's x1 (``env``, ``fit``;
+    the same sampling), so that the first secant point costs no envelope solve.
 
     Returns ``{"x1", "geometry", "env": {side: EnvelopeResult}, "fit": {side: FlankFit},
     "full": {side: flank}, "iterations"}``.
@@ -99,10 +103,16 @@ def flexspline_shift_section(
         return fit[1].theta2 - target, data
 
     x_a = geom.x1
-    f_a, data = solve(x_a)
+    if own is not None:  # the section's own envelope and fit at the design's x1
+        f_a = own["fit"][1].theta2 - target
+        data = {"x1": x_a, "geometry": geom, "env": own["env"], "fit": own["fit"]}
+    else:
+        f_a, data = solve(x_a)
     if abs(f_a) <= THETA2_XTOL:
         return _finish(data, 0)
-    x_b = x_a + 0.01
+    # first step from the rigid-pair slope: a tooth thicker by ds1 needs a CS space wider by
+    # ds1 on the pitch circle, d theta2 / d x1 = m tan(a0) / r2
+    x_b = x_a - f_a / (geom.module * math.tan(geom.pressure_angle) / geom.r2)
     f_b, data = solve(x_b)
     for k in range(1, 13):
         if abs(f_b) <= THETA2_XTOL:
