@@ -1,0 +1,1 @@
+"""Inspection and manufacturing data of a design: balls, lead, topography, EDM contours."""
