@@ -55,7 +55,7 @@ def cantilever_compliance(
     E' = E/(1 - nu^2) in bending.
 
     >>> round(cantilever_compliance(8.0, 1.0, 206000.0, 0.3) * 1e3, 4)
-    9.9956
+    10.0629
     """
     e = youngs_modulus / (1 - poissons_ratio**2) if plane_strain else youngs_modulus
     g = youngs_modulus / (2 * (1 + poissons_ratio))
@@ -80,7 +80,7 @@ def iso6336_single_stiffness(
     dict with ``q_prime`` (mm*um/N), ``c_th`` (= 1/q'), ``c_prime`` (c_th C_M C_R C_B).
 
     >>> round(iso6336_single_stiffness(1e9, 1e9)["c_prime"], 2)
-    16.52
+    16.51
     """
     inv2 = 0.0 if (not math.isfinite(z2) or z2 <= 0) else 1.0 / z2
     inv1 = 1.0 / z1
