@@ -110,6 +110,7 @@ def test_standard_tooth_pair_lands_on_iso6336() -> None:
     assert 12.0 < iso["c_prime"] < 14.0
 
 
+@pytest.mark.slow
 def test_seed_flexspline_tooth_converges() -> None:
     """FS tooth of seed-L80 on its 0.9 mm rim, refinement 0, 1, 2 (m/3, m/6, m/12): from level 1
     (the default) to 2 the stiffness at every load point changes by < 1 % (measured <= 0.4 %;
