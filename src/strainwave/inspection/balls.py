@@ -145,9 +145,7 @@ def fs_ball_closed_form(
 ) -> tuple[float, dict[int, float], float, float]:
     """Ball in a space of the undeformed involute FS: ``(R_c, contact radii, M, dM/ds)``."""
     rho, rb = diameter / 2.0, geom.rb1
-    a_c = _inv_inverse(
-        geom.theta1 + float(inv(geom.pressure_angle)) + rho / rb - math.pi / geom.z1
-    )
+    a_c = _inv_inverse(geom.theta1 + float(inv(geom.pressure_angle)) + rho / rb - math.pi / geom.z1)
     r_c = rb / math.cos(a_c)
     t_f = math.tan(a_c) - rho / rb
     r_f = rb * math.hypot(1.0, t_f) if t_f > 0 else math.nan
