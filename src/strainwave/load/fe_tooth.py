@@ -266,6 +266,7 @@ class ToothCompliance:
         return np.interp(radius, self.radius, self.compliance)
 
     def half_thickness_at(self, radius: FloatArray) -> FloatArray:
+        """Half tooth thickness at radii (linear in R, clamped to the loaded range), mm."""
         return np.interp(radius, self.radius, self.half_thickness)
 
 

@@ -49,6 +49,7 @@ class PairModel:
 
     @property
     def teeth_per_wave(self) -> int:
+        """FS teeth in one wave period."""
         return self.z1 // self.waves
 
     def pairs(self, phase: float) -> Pairs:

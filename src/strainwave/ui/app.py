@@ -83,6 +83,7 @@ class Designer:
 
     @staticmethod
     def key(params: DesignParams) -> str:
+        """Cache key of a design: its canonical dict as compact, sorted JSON."""
         return json.dumps(params_to_dict(params), sort_keys=True, separators=(",", ":"))
 
     def __call__(self, params: DesignParams) -> tuple[Any, float, bool]:

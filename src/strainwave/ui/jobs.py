@@ -69,6 +69,7 @@ class Job:
 
     @property
     def finished_state(self) -> bool:
+        """True once the job is done, failed or cancelled."""
         return self.state in ("done", "error", "cancelled")
 
     def progress(self, done: int, total: int, label: str) -> None:
