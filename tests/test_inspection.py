@@ -86,7 +86,8 @@ def test_cs_between_balls_every_section_against_offset_curves(seed80):
         worst_num = max(worst_num, abs(m.dimension - num[3]))
         assert math.hypot(*c) == pytest.approx(m.centre_radius, abs=1e-7)
     print(
-        f"between balls vs offset curves {worst_brute * 1e3:.2e} um, numerical {worst_num * 1e3:.2e} um"
+        f"between balls vs offset curves {worst_brute * 1e3:.2e} um, "
+        f"numerical {worst_num * 1e3:.2e} um"
     )
     assert worst_brute <= 1e-4  # 0.1 um, the acceptance
     assert worst_num <= 1e-6
@@ -160,7 +161,8 @@ def test_fs_over_balls_against_the_seed_involute_equations(seed80):
     brute = 2 * math.hypot(*c) + m.ball_diameter  # z1 = 200, even
     num = balls.fs_ball_numerical(g, m.ball_diameter)
     print(
-        f"over balls (FS) {m.dimension:.6f} mm, vs offset curves {(m.dimension - brute) * 1e3:.2e} um"
+        f"over balls (FS) {m.dimension:.6f} mm, "
+        f"vs offset curves {(m.dimension - brute) * 1e3:.2e} um"
     )
     assert abs(m.dimension - brute) <= 1e-4
     assert abs(m.dimension - num[2]) <= 1e-6
