@@ -166,6 +166,26 @@ def test_fs_over_balls_against_the_seed_involute_equations(seed80):
     )
     assert abs(m.dimension - brute) <= 1e-4
     assert abs(m.dimension - num[2]) <= 1e-6
+    # the numerical route's sensitivity (flanks turned by +-delta, as for a DCTA FS)
+    delta = 1e-6
+    hi, lo = (balls.fs_ball_numerical(g, m.ball_diameter, t)[2] for t in (delta, -delta))
+    assert (hi - lo) / (4 * g.r1 * delta) == pytest.approx(m.sensitivity, rel=1e-6)
+
+
+def test_rule_ball_too_large_falls_back_to_mid_flank(preset_result):
+    """robot-ratio50 (m = 0.8, x2 ~ 2.5): the 1.65 m ball would touch below the CS tip corner."""
+    r = preset_result("robot-ratio50")
+    ms = balls.cs_ball_measurements(r)
+    assert ms[0].rule.startswith("contact near mid-flank") and ms[0].ball_diameter == 0.71
+    ref = r.planar.profile
+    mid = 0.5 * (ref.tip_radius + ref.root_radius)
+    k = r.planar.reference_section - 1
+    assert abs(ms[k].contact_radius[1] - mid) < 0.01 * (ref.root_radius - ref.tip_radius)
+    assert all(m.on_flank for m in ms)
+    with pytest.raises(InputError, match="^ball_diameter: .*section 1"):
+        balls.cs_ball_measurements(r, diameter=1.65 * 0.8)
+    brute, _c = brute_between_balls(r.section(1).profile, r.geometry.z2, 0.71)
+    assert abs(ms[0].dimension - brute) <= 1e-4
 
 
 # -- lead modification and topography ------------------------------------------------------------

@@ -259,11 +259,12 @@ class _Turned:
         return np.asarray(self.base.half_angle(radius, side), dtype=float) + self.delta
 
 
-def _fs_curves(geom: GearGeometry) -> tuple[Curve, Curve, tuple[float, float]]:
+def _fs_curves(geom: GearGeometry, turn: float = 0.0) -> tuple[Curve, Curve, tuple[float, float]]:
     """The two flanks of the FS space between tooth 0 and tooth 1, turned so that the space
-    axis is +y, as functions of the flank's own parameter over the active flank."""
+    axis is +y, as functions of the flank's own parameter over the active flank; ``turn``
+    (rad) turns each flank into the space (the tooth thicker by ``2 r turn``)."""
     fl = fs_flanks(geom, geom.form_radius)[1]
-    half = math.pi / geom.z1
+    half = math.pi / geom.z1 - turn
     ca, sa = math.cos(half), math.sin(half)
 
     def left(t: FloatArray) -> FloatArray:  # tooth 0's right flank, turned by -pi/z1
@@ -278,10 +279,12 @@ def _fs_curves(geom: GearGeometry) -> tuple[Curve, Curve, tuple[float, float]]:
     return right, left, (float(fl.t_min), float(fl.t_max))
 
 
-def fs_ball_numerical(geom: GearGeometry, diameter: float) -> tuple[float, dict[int, float], float]:
+def fs_ball_numerical(
+    geom: GearGeometry, diameter: float, turn: float = 0.0
+) -> tuple[float, dict[int, float], float]:
     """Ball in a space of the undeformed FS, on its flank curves: ``(R_c, contacts, M)``."""
     rho = diameter / 2.0
-    right, left, span = _fs_curves(geom)
+    right, left, span = _fs_curves(geom, turn)
     r_c, _psi, contact_t = wedged_ball(
         right, left, span, rho, (geom.rf1, geom.ra1 + 2 * rho), math.pi / geom.z1, True
     )
@@ -304,16 +307,32 @@ def _cs_on_flank(profile: CSProfile, r_c: float, contact: dict[int, float], d: f
     return all(ra + eps < r < rf - eps for r in contact.values()) and r_c + d / 2 < rf
 
 
+def _cs_fits(profile: CSProfile, z2: int, d: float) -> bool:
+    """True if a ball of diameter ``d`` touches both active flanks of ``profile``."""
+    try:
+        r_c, _p, contact, _m = _cs_one(profile, z2, d)
+    except GeometryError:
+        return False
+    return _cs_on_flank(profile, r_c, contact, d)
+
+
 def _ideal_cs_diameter(profile: CSProfile, z2: int) -> float:
     """The ball diameter whose contact lies at mid-flank of ``profile``."""
     mid = 0.5 * (profile.tip_radius + profile.root_radius)
-    m_guess = profile.root_radius - profile.tip_radius
+    h = profile.root_radius - profile.tip_radius
 
     def f(d: float) -> float:
-        _r, _p, contact, _m = _cs_one(profile, z2, d)
+        try:
+            _r, _p, contact, _m = _cs_one(profile, z2, d)
+        except GeometryError:  # too large a ball: it has no centre on this profile
+            return -h
         return contact[1] - mid
 
-    return float(brentq(f, 0.05 * m_guess, 5.0 * m_guess, xtol=1e-12))
+    hi = 5.0 * h
+    if isinstance(profile, CircularSplineProfile):  # largest ball with a centre (inv a_C > 0)
+        mean = 0.5 * (profile.theta2_right + profile.theta2_left)
+        hi = min(hi, 2 * profile.base_radius * (mean + float(inv(profile.pressure_angle))))
+    return float(brentq(f, 0.02 * h, 0.999 * hi, xtol=1e-12))
 
 
 def cs_ball_measurements(result: Any, diameter: float | None = None) -> list[BallMeasurement]:
@@ -328,15 +347,19 @@ def cs_ball_measurements(result: Any, diameter: float | None = None) -> list[Bal
     else:
         d, rule = RULE_INTERNAL * geom.module, f"{RULE_INTERNAL} m (internal 20 deg)"
         for s in secs:
-            r_c, _p, contact, _m = _cs_one(s.profile, z2, d)
-            if not _cs_on_flank(s.profile, r_c, contact, d):
-                ref = result.planar.profile
-                d, rule = _ideal_cs_diameter(ref, z2), "contact at mid-flank (reference section)"
+            if not _cs_fits(s.profile, z2, d):
+                ideal = _ideal_cs_diameter(result.planar.profile, z2)
+                d, rule = round(ideal, 2), "contact near mid-flank (reference section), 0.01 mm"
+                if not all(_cs_fits(t.profile, z2, d) for t in secs):
+                    d, rule = ideal, "contact at mid-flank (reference section)"
                 break
     out = []
     for s in secs:
         p = s.profile
-        r_c, psi, contact, m = _cs_one(p, z2, d)
+        try:
+            r_c, psi, contact, m = _cs_one(p, z2, d)
+        except GeometryError as exc:
+            raise InputError("ball_diameter", f"section {s.index}: {exc}") from None
         on = _cs_on_flank(p, r_c, contact, d)
         if rule == "given" and not on:
             raise InputError(
@@ -388,7 +411,9 @@ def fs_ball_measurements(result: Any, diameter: float | None = None) -> list[Bal
             method = "closed form (involute)"
         else:
             r_c, contact, dim = fs_ball_numerical(g, d)
-            sens, method = math.nan, "numerical (flank curves)"
+            delta = 1e-6  # central difference in the tooth thickness 2 r1 delta per flank
+            hi, lo = fs_ball_numerical(g, d, delta)[2], fs_ball_numerical(g, d, -delta)[2]
+            sens, method = (hi - lo) / (4 * g.r1 * delta), "numerical (flank curves)"
         on = all(g.form_radius < r < g.ra1 for r in contact.values()) and r_c - d / 2 > g.rf1
         if rule == "given" and not on:
             raise InputError(
