@@ -1,1 +1,6 @@
-"""Inspection and manufacturing data of a design: balls, lead, topography, EDM contours."""
+"""Inspection and manufacturing data of a design: balls, lead, topography, CMM points, EDM
+contours (docs/inspection.md).  :func:`write_inspection` writes the ``inspection/`` folder."""
+
+from .sheet import write_inspection
+
+__all__ = ["write_inspection"]
