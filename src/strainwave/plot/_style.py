@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -19,6 +19,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.colors import Colormap, ListedColormap, SymLogNorm
 from matplotlib.figure import Figure
+from matplotlib.layout_engine import LayoutEngine
 
 __all__ = [
     "RC",
@@ -75,21 +76,52 @@ def styled(func: F) -> F:
     return wrapper  # type: ignore[return-value]
 
 
+_NO_AUTO_LAYOUT = {"figure.autolayout": False, "figure.constrained_layout.use": False}
 SVG_METADATA = {"Date": None, "Creator": "strainwave"}
 PNG_METADATA = {"Software": None}
 
 
-def save_figure(fig: Figure, base: Path) -> list[Path]:
-    """Write ``base.svg`` and ``base.png`` deterministically; return both paths."""
+def save_figure(fig: Figure, base: Path, formats: Sequence[str] = ("svg", "png")) -> list[Path]:
+    """Write ``base.svg`` and ``base.png`` (or only the ``formats`` named) deterministically;
+    return the paths written, SVG first.
+
+    The figure is laid out once, as for the PNG (constrained layout with the Agg text metrics
+    at the PNG's resolution), and both files are drawn with that layout: matplotlib would
+    otherwise lay the figure out anew on every ``savefig``, with an extra (unrendered) draw of
+    the whole figure to do it.
+    """
+    fmts = [f for f in ("svg", "png") if f in formats]
+    if set(formats) - {"svg", "png"} or not fmts:
+        raise ValueError(f"formats: expected 'svg' and/or 'png', got {list(formats)!r}")
     base.parent.mkdir(parents=True, exist_ok=True)
     out = []
+    engine = fig.get_layout_engine()
     with mpl.rc_context(RC):
-        svg = base.with_suffix(".svg")
-        fig.savefig(svg, format="svg", metadata=SVG_METADATA)
-        png = base.with_suffix(".png")
-        fig.savefig(png, format="png", metadata=PNG_METADATA)
-        out += [svg, png]
+        try:
+            if engine is not None:
+                _lay_out(fig, engine)
+            for f in fmts:
+                path = base.with_suffix("." + f)
+                meta = PNG_METADATA if f == "png" else SVG_METADATA
+                fig.savefig(path, format=f, metadata=meta)
+                out.append(path)
+        finally:
+            if fig.get_layout_engine() is not engine:
+                fig.set_layout_engine(engine)
     return out
+
+
+def _lay_out(fig: Figure, engine: LayoutEngine) -> None:
+    """Run ``engine`` on ``fig`` as ``savefig`` would for the PNG (at the savefig dpi, Agg
+    text metrics), then leave the figure without an engine so that saving keeps the layout."""
+    dpi = fig.dpi
+    fig.dpi = mpl.rcParams["savefig.dpi"]
+    try:
+        engine.execute(fig)
+    finally:
+        fig.dpi = dpi
+    with mpl.rc_context(_NO_AUTO_LAYOUT):
+        fig.set_layout_engine(None)
 
 
 def new_axes(ax: Axes | None, figsize: tuple[float, float] = (6.4, 4.0)) -> Axes:

@@ -135,7 +135,9 @@ def plot_meshing_snapshot(
         x, y = rotate(p[..., 0], p[..., 1], -centre)
         return np.stack([x, y], axis=-1)
 
-    ax.add_patch(
+    # add_artist: the limits are set below, so the patches need not update the data limits
+    # (a Python loop over every vertex in add_patch; the same drawing)
+    ax.add_artist(
         Polygon(
             local(cs),
             closed=True,
@@ -149,7 +151,7 @@ def plot_meshing_snapshot(
     n_in = INNER_RIM_POINTS
     outer = pts[:, n_in:, :].reshape(-1, 2)
     inner = pts[::-1, :n_in, :].reshape(-1, 2)
-    ax.add_patch(
+    ax.add_artist(
         Polygon(
             local(np.vstack([outer, inner])),
             closed=True,
