@@ -76,7 +76,10 @@ def styled(func: F) -> F:
     return wrapper  # type: ignore[return-value]
 
 
-_NO_AUTO_LAYOUT = {"figure.autolayout": False, "figure.constrained_layout.use": False}
+_NO_AUTO_LAYOUT: dict[Any, Any] = {
+    "figure.autolayout": False,
+    "figure.constrained_layout.use": False,
+}
 SVG_METADATA = {"Date": None, "Creator": "strainwave"}
 PNG_METADATA = {"Software": None}
 
