@@ -91,6 +91,25 @@ def test_bundle_has_the_declared_files(bundle, seed80):
         }
     for f in FIGURES:
         expected |= {f"plots/{f.stem}.svg", f"plots/{f.stem}.png"}
+    # the inspection part (docs/inspection.md)
+    expected |= {
+        f"inspection/{name}"
+        for name in (
+            "between_balls.csv",
+            "balls.csv",
+            "cmm_points.csv",
+            "edm_contours.csv",
+            "edm_contours.dxf",
+            "inspection.json",
+            "lead.csv",
+            "topography.csv",
+            "plots/lead.png",
+            "plots/lead.svg",
+            "plots/topography.png",
+            "plots/topography.svg",
+        )
+    }
+    expected |= {f"inspection/sections/section_{k:02d}.json" for k in range(1, n + 1)}
     present = {p.relative_to(bundle).as_posix() for p in bundle.rglob("*") if p.is_file()}
     assert expected | {MANIFEST_NAME} == present
 

@@ -9,11 +9,13 @@ dependency (matplotlib, ezdxf) skips only what needs it, also with a warning che
 
 from __future__ import annotations
 
+import shutil
 import traceback
 from collections.abc import Callable
 from pathlib import Path
 
 from ..design import DesignResult
+from ..errors import StrainwaveError
 from ..io import dxf, tables
 from ..io.manifest import strainwave_version, write_manifest
 from .checks import Check, design_checks
@@ -68,7 +70,7 @@ def write_bundle(
     written: list[Path] = []
     extra_checks: list[Check] = []
     n = len(result.sections)
-    total = 4 + n + 8
+    total = 5 + n + 8
     step = 0
 
     def tick(msg: str) -> None:
@@ -110,6 +112,16 @@ def write_bundle(
     written.append(dxf.write_ring_csv(mid.profile, z2, out_dir / f"{ring}.csv"))
     if have_dxf:
         written.append(dxf.write_ring_dxf(mid.profile, z2, out_dir / f"{ring}.dxf"))
+    tick("inspection data")
+    try:
+        from ..inspection import write_inspection
+
+        written += write_inspection(result, out_dir)
+    except StrainwaveError as exc:  # e.g. no ball size fits a section: the bundle goes on
+        shutil.rmtree(out_dir / "inspection", ignore_errors=True)
+        extra_checks.append(
+            Check("SW-INSP-001", "warning", "inspection data not written", str(exc))
+        )
 
     # 2. figures (optional; a failure is a warning, never a lost result)
     figures: list[FigureEntry] = []
