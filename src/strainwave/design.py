@@ -117,33 +117,12 @@ def design(
         if progress:
             progress(n + k, 2 * n, f"section {k + 1}: backlash")
         prof = data["profile"]
-        m = analyse_section(
-            curves[k],
-            sampling.full,
-            data["env"],
-            prof,
-            planar.profile,
-            geom,
-            phi,
-            offsets,
-            sampling.n_backlash,
-            an.backlash_threshold,
-        )
-        if shift is not None:
-            shift_meshing.append(
-                analyse_section(
-                    curves[k],
-                    shift[k]["full"],
-                    shift[k]["env"],
-                    planar.profile,
-                    planar.profile,
-                    geom,
-                    phi,
-                    offsets,
-                    sampling.n_backlash,
-                    an.backlash_threshold,
-                )
-            )
+        grid = (geom, phi, offsets, sampling.n_backlash, an.backlash_threshold)
+        m = analyse_section(curves[k], sampling.full, data["env"], prof, planar.profile, *grid)
+        if shift is not None:  # the FS-shift variant: its own FS flanks against the planar CS
+            fs = shift[k]
+            pp = planar.profile
+            shift_meshing.append(analyse_section(curves[k], fs["full"], fs["env"], pp, pp, *grid))
         wmin, wmax = curves[k].radial_displacement_range()
         rc = radial_clearance(prof, geom, wmin, wmax)
         require_working(k + 1, w0s[k], rc, m.conjugate_interval)

@@ -225,7 +225,7 @@ def pitch_offsets(z1: int, step: float) -> FloatArray:
     ``np.arange(0, pitch, step)`` would add a repeat when ``pitch / step`` rounds just above an
     integer (36.00000000000001 for a triple-wave seed drive)."""
     n = max(1, int(round(2 * math.pi / z1 / step)))
-    return np.arange(n) * step
+    return np.asarray(np.arange(n) * step, dtype=np.float64)
 
 
 def engaged_pairs(

@@ -23,7 +23,7 @@ from ..geometry.involute import inv
 from ..kinematics.neutral_curve import NeutralCurve
 from ..params import DesignParams
 from ..tolerances import Tolerances
-from .envelope import solve_envelopes
+from .section import both_envelopes
 
 __all__ = ["shifted_geometry", "flexspline_shift_section", "THETA2_XTOL"]
 
@@ -82,17 +82,7 @@ def flexspline_shift_section(
             )
         active = fs_flanks(g, g.form_radius)
         t = active[1].samples(an.flank_samples)
-        envs = solve_envelopes(
-            curve,
-            [active[1], active[-1]],
-            t,
-            g.z1,
-            g.z2,
-            binding_base_radius=g.rb2,
-            waves=g.wave_count,
-            tolerances=tolerances,
-        )
-        env = dict(zip((1, -1), envs, strict=True))
+        env = both_envelopes(curve, active, t, g, tolerances)
         fit = {
             side: fit_involute_flank(
                 e.radius, e.angle * side, g.pressure_angle, g.rb2, an.fit_method

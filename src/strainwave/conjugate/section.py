@@ -15,6 +15,7 @@ from typing import Any
 from ..conventions import FloatArray
 from ..errors import DesignError
 from ..fitting.involute_fit import FlankFit, fit_involute_flank
+from ..geometry.gear import GearGeometry
 from ..kinematics.neutral_curve import NeutralCurve
 from ..params import DesignParams
 from ..tolerances import Tolerances
@@ -27,6 +28,7 @@ __all__ = [
     "section_conjugate",
     "attach_involute_profiles",
     "kinematics_spread",
+    "both_envelopes",
 ]
 
 
@@ -60,6 +62,27 @@ def flank_sampling(params: DesignParams) -> FlankSampling:
     return FlankSampling(active, full, t_active, n_backlash)
 
 
+def both_envelopes(
+    curve: NeutralCurve,
+    active: dict[int, Any],
+    t: FloatArray,
+    geom: GearGeometry,
+    tolerances: Tolerances,
+) -> dict[int, EnvelopeResult]:
+    """The envelopes of the right (+1) and left (-1) flanks ``active`` sampled at ``t``."""
+    envs = solve_envelopes(
+        curve,
+        [active[1], active[-1]],
+        t,
+        geom.z1,
+        geom.z2,
+        binding_base_radius=geom.rb2,
+        waves=geom.wave_count,
+        tolerances=tolerances,
+    )
+    return dict(zip((1, -1), envs, strict=True))
+
+
 def section_conjugate(
     params: DesignParams,
     curve: NeutralCurve,
@@ -76,21 +99,10 @@ def section_conjugate(
     ``label`` names the section in errors.
     """
     geom, an = params.gear.geometry, params.analysis
-    active = sampling.active
     try:
-        envs = solve_envelopes(
-            curve,
-            [active[1], active[-1]],
-            sampling.t_active,
-            geom.z1,
-            geom.z2,
-            binding_base_radius=geom.rb2,
-            waves=geom.wave_count,
-            tolerances=tolerances,
-        )
+        env = both_envelopes(curve, sampling.active, sampling.t_active, geom, tolerances)
     except DesignError as exc:
         raise DesignError(f"{label}: {exc}") from None
-    env: dict[int, EnvelopeResult] = dict(zip((1, -1), envs, strict=True))
     if not geom.is_involute:
         return conjugate_section(params, curve, sampling.full, env, phi)
     fits: dict[int, FlankFit] = {
@@ -144,18 +156,9 @@ def kinematics_spread(
     other = Kinematics.EXACT if an.kinematics is Kinematics.FIRST_ORDER else Kinematics.FIRST_ORDER
     p2 = replace(params, analysis=replace(an, kinematics=other))
     curve = section_curve(p2, w0, tolerances, position)
-    envs = solve_envelopes(
-        curve,
-        [sampling.active[1], sampling.active[-1]],
-        sampling.t_active,
-        geom.z1,
-        geom.z2,
-        binding_base_radius=geom.rb2,
-        waves=geom.wave_count,
-        tolerances=tolerances,
-    )
+    env = both_envelopes(curve, sampling.active, sampling.t_active, geom, tolerances)
     out: dict[str, Any] = {"model": other.value, "theta2_other": {}, "shift": {}, "min_gap": {}}
-    for side, e in zip((1, -1), envs, strict=True):
+    for side, e in env.items():
         band = (e.radius >= profile.tip_radius) & (e.radius <= profile.root_radius)
         r, a = e.radius[band], e.angle[band] * side
         gap = (profile.half_angle(r, side) - a) * profile.normal_factor(r, side)
