@@ -17,7 +17,6 @@ from strainwave import design, load_preset
 #: Tests of other modules that take many seconds each (measured on the 2-core CI machine),
 #: marked ``slow`` here so that the quick run stays under a minute.  node id -> reason.
 SLOW_TESTS = {
-    ("test_inputs_cli.py", "test_verify_command"): "runs every verify case (~60 s)",
     ("test_wave_generators_dcta.py", "test_dcta_envelope_brute_force_and_reciprocity"): (
         "DCTA brute-force envelope sweep (~50 s)"
     ),

@@ -72,5 +72,8 @@ def test_seed_table_unchanged(tmp_path, capsys):
 def test_verify_output_unchanged(capsys):
     from strainwave.cli import main
 
+    # `strainwave verify` passes every case (exit 0, no FAIL) and prints the recorded figures
     assert main(["verify"]) == 0
-    assert capsys.readouterr().out.splitlines() == (DATA / "verify.txt").read_text().splitlines()
+    out = capsys.readouterr().out
+    assert "FAIL" not in out and "passed, 0 failed" in out
+    assert out.splitlines() == (DATA / "verify.txt").read_text().splitlines()

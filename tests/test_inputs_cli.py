@@ -158,12 +158,6 @@ def test_examples_show_round_trips(capsys):
     assert loads_config(text).cup.cup_length == 50.0
 
 
-def test_verify_command(capsys):
-    assert main(["verify"]) == 0
-    out = capsys.readouterr().out
-    assert "FAIL" not in out and "passed, 0 failed" in out
-
-
 def test_import_does_not_load_cad_or_plotting():
     code = (
         "import sys, strainwave; loader = 'strainwave.io.config' in sys.modules; "
