@@ -6,6 +6,12 @@ reference done in the same process: ``numpy.savetxt`` of the same backlash map p
 matplotlib PNG line plot per section (the least a script would do to "write the results").
 
     .venv/bin/python benchmarks/bench_bundle.py [runs]
+
+Also prints the figures alone (the bundle's 7 figures built and saved) as SVG + PNG and as PNG
+only (``save_figure(..., formats=("png",))``: the report embeds the PNGs, so a PNG-only bundle
+has the same report without the SVG links), with process CPU times (steadier on a shared
+machine).  Before issue 11 (idle machine): 7.1-10.6 s, figures 88 % (each laid out twice, with an
+extra unrendered draw per file), the ring DXF / CSV 16.5 k vertices.
 """
 
 from __future__ import annotations
@@ -23,7 +29,7 @@ from strainwave.io.config import preset_text
 from strainwave.io.results import dumps_result
 from strainwave.report.bundle import write_bundle
 
-TARGET_S = 10.0
+TARGET_S = 3.0
 
 
 def run_bundle(result, text: str, stages: dict[str, float] | None = None) -> float:
@@ -65,6 +71,16 @@ def run_reference(result) -> float:
         return time.perf_counter() - t0
 
 
+def figures_only(result, formats: tuple[str, ...]) -> tuple[float, float]:
+    from strainwave.plot import FIGURES, save_figure
+
+    with tempfile.TemporaryDirectory() as tmp:
+        t, c = time.perf_counter(), time.process_time()
+        for spec in FIGURES:
+            save_figure(spec.build(result), Path(tmp) / spec.stem, formats)
+        return time.perf_counter() - t, time.process_time() - c
+
+
 def main() -> int:
     runs = int(sys.argv[1]) if len(sys.argv) > 1 else 3
     result = design(load_preset("seed-L80"))
@@ -75,6 +91,8 @@ def main() -> int:
     times.append(run_bundle(result, text, stages))
     ref = statistics.median(run_reference(result) for _ in range(runs))
     med = statistics.median(times)
+    both = [figures_only(result, ("svg", "png")) for _ in range(runs)]
+    png = [figures_only(result, ("png",)) for _ in range(runs)]
     print(
         f"write_bundle(seed-L80): median {med:.2f} s over {runs} runs "
         f"(min {min(times):.2f}, max {max(times):.2f}); target <= {TARGET_S:.0f} s"
@@ -83,6 +101,10 @@ def main() -> int:
         f"simple reference (savetxt + {len(result.sections)} plain PNGs): {ref:.2f} s "
         f"-> the bundle costs {med / ref:.1f}x the reference"
     )
+    for name, fig_t in (("SVG + PNG", both), ("PNG only ", png)):
+        w = statistics.median(t for t, _ in fig_t)
+        c = statistics.median(c for _, c in fig_t)
+        print(f"figures alone, {name}: median wall {w:.2f} s, CPU {c:.2f} s ({w / ref:.1f}x ref)")
     groups: dict[str, float] = {}
     for k, v in stages.items():
         g = "profiles" if k.startswith("profiles") else k

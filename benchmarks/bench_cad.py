@@ -31,10 +31,39 @@ def _median(fn, repeat: int) -> tuple[float, object]:
     return statistics.median(times), out
 
 
+def _command(repeat: int) -> int:
+    import subprocess
+
+    t_ref, _ = _median(
+        lambda: np.linalg.eigvalsh(np.random.default_rng(0).random((600, 600)) + np.eye(600)),
+        repeat,
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        times = []
+        for i in range(repeat):
+            cmd = [sys.executable, "-m", "strainwave", "cad", "--example", "seed-L80"]
+            t = time.perf_counter()
+            subprocess.run([*cmd, "--out", f"{tmp}/o{i}"], check=True, capture_output=True)
+            times.append(time.perf_counter() - t)
+    med = statistics.median(times)
+    print(f"strainwave cad --example seed-L80: median {med:.2f} s over {repeat} runs")
+    print(f"  reference numpy eigvalsh 600x600: {t_ref:.3f} s (ratio {med / t_ref:.0f}x)")
+    print("  target <= 12 s; before issue 11: 26-35 s (idle machine)")
+    return 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument(
+        "--command",
+        action="store_true",
+        help="only time `strainwave cad --example seed-L80` as a process (issue 11: <= 12 s; "
+        "26-35 s before), beside the numpy reference",
+    )
     args = ap.parse_args()
+    if args.command:
+        return _command(args.repeat)
     from strainwave.design import design
     from strainwave.io.config import load_preset
 

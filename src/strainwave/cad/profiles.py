@@ -373,13 +373,37 @@ def _circle(p: FloatArray) -> tuple[FloatArray, float]:
     return c, float(np.hypot(*(p[0] - c)))
 
 
+def _sample_count(e: EdgeSpec, per_edge: int) -> int:
+    p = e.points
+    length = float(np.sum(np.hypot(*np.diff(p, axis=0).T)))
+    return max(per_edge, int(length / _MAX_CHORD) + 2)
+
+
 def loop_points(edges: Sequence[EdgeSpec], per_edge: int = 64) -> FloatArray:
-    """Dense polygon ``(n, 2)`` of a loop (each edge sampled independently of OCC)."""
+    """Dense polygon ``(n, 2)`` of a loop (each edge sampled independently of OCC).
+
+    The (not-a-knot) spline edges with the same number of points and samples are fitted as one
+    multi-column :class:`~scipy.interpolate.CubicSpline` (the same spline per edge, one banded
+    solve for all of them instead of one spline object per edge)."""
+    parts: list[FloatArray | None] = [None] * len(edges)
+    groups: dict[tuple[int, int], list[int]] = {}
+    for i, e in enumerate(edges):
+        if e.kind == "spline":
+            groups.setdefault((len(e.points), _sample_count(e, per_edge)), []).append(i)
+        else:
+            parts[i] = _sample_edge(e, per_edge)
+    if groups:
+        from scipy.interpolate import CubicSpline
+
+        for (n, m), idx in groups.items():
+            u = np.linspace(0.0, 1.0, n)
+            y = np.stack([np.asarray(edges[i].points, dtype=float) for i in idx], axis=1)
+            vals = CubicSpline(u, y, bc_type="not-a-knot", axis=0)(np.linspace(0.0, 1.0, m))
+            for j, i in enumerate(idx):
+                parts[i] = vals[:, j, :]
+    done = [pt for pt in parts if pt is not None]
     return np.vstack(
-        [
-            _sample_edge(e, per_edge)[:-1] if e.kind != "periodic" else _sample_edge(e, per_edge)
-            for e in edges
-        ]
+        [pt[:-1] if e.kind != "periodic" else pt for pt, e in zip(done, edges, strict=True)]
     )
 
 
