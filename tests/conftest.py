@@ -35,6 +35,38 @@ SLOW_TESTS = {
         "two DCTA designs (~7 s)"
     ),
     ("test_bundle.py", "test_report_renders_in_chromium"): "starts headless Chromium twice (~3 s)",
+    # the matrices of process-level safety tests: one representative of each stays quick
+    # (test_signal_in_the_middle_of_the_switch_is_held_back, test_failed_rename_of_a_new_dir...)
+    ("test_output_safety.py", "test_signal_mid_run_leaves_the_old_bundle_byte_identical"): (
+        "five subprocess runs interrupted by a signal (~2 s each)"
+    ),
+    ("test_output_safety.py", "test_failure_during_the_switch_leaves_the_old_bundle"): (
+        "six runs with a failure injected at each move of the switch (~1.8 s each)"
+    ),
+    ("test_output_safety.py", "test_an_ignored_sighup_stays_ignored"): "a full subprocess run",
+    ("test_output_safety.py", "test_relative_measured_file_resolves_against_the_config_dir"): (
+        "three measured-data designs through the CLI (~4.5 s)"
+    ),
+    (
+        "test_speed_invariance.py",
+        "test_swept_flank_bit_for_bit_against_placing_every_candidate_whole",
+    ): ("the reference swept flank, one candidate at a time (~6 s)"),
+    (
+        "test_wave_generators_dcta.py",
+        "test_each_generator_reports_displacement_inextensibility_and_mu",
+    ): ("designs every wave-generator preset (~3.5 s)"),
+    ("test_wave_generators_dcta.py", "test_elliptical_cam_close_to_cos2"): "two designs (~2 s)",
+    ("test_wave_generators_dcta.py", "test_measured_data_reproduces_cos2"): "two designs (~1.5 s)",
+    ("test_load_cli.py", "test_run_writes_schema_valid_load_block"): "a full load run (~3.5 s)",
+    ("test_load_sharing.py", "test_equilibrium_at_every_torque"): "load cases of seed-L80 (~3.5 s)",
+    ("test_optimize.py", "test_best_design_reproduces_with_strainwave_design"): (
+        "an optimisation run and a design (~3.3 s)"
+    ),
+    (
+        "test_convergence.py",
+        "test_halving_every_step_moves_theta2_and_min_backlash_within_the_bounds",
+    ): ("a design at twice every resolution (~2 s)"),
+    ("test_sweep.py", "test_report_has_heat_map_and_responses"): "draws the sweep report (~2 s)",
 }
 
 
