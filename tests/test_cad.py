@@ -16,15 +16,15 @@ pytest.importorskip("build123d")
 pytest.importorskip("manifold3d")
 pytest.importorskip("trimesh")
 
-from strainwave.cad import CadError, checks, occ, solids  # noqa: E402
-from strainwave.cad.command import run_cad  # noqa: E402
-from strainwave.cad.profiles import (  # noqa: E402
+from strainwave.cad import CadError, checks, occ, solids
+from strainwave.cad.command import run_cad
+from strainwave.cad.profiles import (
     SamplingParams,
     cs_loop,
     tooth_material_angles,
 )
-from strainwave.design import design  # noqa: E402
-from strainwave.io.config import load_preset  # noqa: E402
+from strainwave.design import design
+from strainwave.io.config import load_preset
 
 pytestmark = [pytest.mark.cad, pytest.mark.slow]  # minutes: CI runs them
 

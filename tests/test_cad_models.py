@@ -14,9 +14,9 @@ pytest.importorskip("build123d")
 pytest.importorskip("manifold3d")
 pytest.importorskip("trimesh")
 
-from strainwave.cad import checks, solids  # noqa: E402
-from strainwave.design import design  # noqa: E402
-from strainwave.io.config import load_preset  # noqa: E402
+from strainwave.cad import checks, solids
+from strainwave.design import design
+from strainwave.io.config import load_preset
 
 pytestmark = [pytest.mark.cad, pytest.mark.slow]  # minutes: CI runs them
 K = 7

@@ -13,12 +13,12 @@ import pytest
 
 pytest.importorskip("build123d")
 
-from strainwave import design  # noqa: E402
-from strainwave.cad import checks, occ, solids  # noqa: E402
-from strainwave.cad.command import run_cad  # noqa: E402
-from strainwave.cad.profiles import bore_distance, bore_loop, bore_points  # noqa: E402
-from strainwave.conventions import rotate  # noqa: E402
-from strainwave.io.config import load_preset  # noqa: E402
+from strainwave import design
+from strainwave.cad import checks, occ, solids
+from strainwave.cad.command import run_cad
+from strainwave.cad.profiles import bore_distance, bore_loop, bore_points
+from strainwave.conventions import rotate
+from strainwave.io.config import load_preset
 
 pytestmark = [pytest.mark.cad, pytest.mark.slow]  # minutes: CI runs them
 

@@ -11,8 +11,8 @@ import pytest
 
 pytest.importorskip("build123d")
 
-from strainwave.cad import occ, solids  # noqa: E402
-from strainwave.inspection import balls  # noqa: E402
+from strainwave.cad import occ, solids
+from strainwave.inspection import balls
 
 pytestmark = [pytest.mark.cad, pytest.mark.slow]
 

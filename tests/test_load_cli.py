@@ -9,7 +9,7 @@ import pytest
 
 pytest.importorskip("skfem")
 
-from strainwave.cli import main  # noqa: E402
+from strainwave.cli import main
 
 
 def _seed_with(tmp_path, load: str):

@@ -9,15 +9,15 @@ import pytest
 
 pytest.importorskip("skfem")
 
-from strainwave.geometry.involute import inv  # noqa: E402
-from strainwave.load.closed_form import (  # noqa: E402
+from strainwave.geometry.involute import inv
+from strainwave.load.closed_form import (
     cantilever_compliance,
     effective_modulus,
     hertz_compliance,
     hertz_half_width,
     iso6336_single_stiffness,
 )
-from strainwave.load.fe_tooth import rectangle_mesh, solve_compliance, tooth_compliance  # noqa: E402
+from strainwave.load.fe_tooth import rectangle_mesh, solve_compliance, tooth_compliance
 
 E, NU = 206_000.0, 0.3
 

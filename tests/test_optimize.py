@@ -11,12 +11,12 @@ import pytest
 pytest.importorskip("pymoo")
 pytest.importorskip("pyarrow")
 
-from strainwave import design, load_preset  # noqa: E402
-from strainwave.cli import main  # noqa: E402
-from strainwave.io.canonical import design_key  # noqa: E402
-from strainwave.io.config import load_config  # noqa: E402
-from strainwave.io.results import result_to_dict  # noqa: E402
-from strainwave.sweep.store import read_table  # noqa: E402
+from strainwave import design, load_preset
+from strainwave.cli import main
+from strainwave.io.canonical import design_key
+from strainwave.io.config import load_config
+from strainwave.io.results import result_to_dict
+from strainwave.sweep.store import read_table
 
 SMALL = """base = "seed-L80"
 [set]

@@ -18,14 +18,14 @@ import pytest
 
 pytest.importorskip("pyarrow")
 
-from strainwave.cli import main  # noqa: E402
-from strainwave.design import design  # noqa: E402
-from strainwave.io.canonical import annotated_toml, design_key  # noqa: E402
-from strainwave.io.config import params_from_dict  # noqa: E402
-from strainwave.io.results import result_to_dict  # noqa: E402
-from strainwave.sweep.spec import parse_spec  # noqa: E402
-from strainwave.sweep.store import JOURNAL_DIR, read_table  # noqa: E402
-from strainwave.sweep.worker import pick  # noqa: E402
+from strainwave.cli import main
+from strainwave.design import design
+from strainwave.io.canonical import annotated_toml, design_key
+from strainwave.io.config import params_from_dict
+from strainwave.io.results import result_to_dict
+from strainwave.sweep.spec import parse_spec
+from strainwave.sweep.store import JOURNAL_DIR, read_table
+from strainwave.sweep.worker import pick
 
 SMALL = """base = "seed-L80"
 [set]

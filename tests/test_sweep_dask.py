@@ -22,12 +22,12 @@ import pytest
 pytest.importorskip("distributed")
 pytest.importorskip("pyarrow")
 
-import pyarrow.parquet as pq  # noqa: E402
+import pyarrow.parquet as pq
 
-from strainwave.cli import main  # noqa: E402
-from strainwave.sweep.spec import parse_spec  # noqa: E402
-from strainwave.sweep.store import JOURNAL_DIR, read_table  # noqa: E402
-from strainwave.sweep.worker import evaluate  # noqa: E402
+from strainwave.cli import main
+from strainwave.sweep.spec import parse_spec
+from strainwave.sweep.store import JOURNAL_DIR, read_table
+from strainwave.sweep.worker import evaluate
 
 DASK = Path(sys.executable).parent / "dask"
 SMALL = """base = "seed-L80"

@@ -19,13 +19,13 @@ import pytest
 pytest.importorskip("starlette")
 pytest.importorskip("uvicorn")
 
-from strainwave.errors import InputError  # noqa: E402
-from strainwave.io.canonical import design_key, params_to_dict  # noqa: E402
-from strainwave.io.config import load_preset, params_from_dict, preset_dir, preset_names  # noqa: E402
-from strainwave.params import spec  # noqa: E402
-from strainwave.ui import form, state  # noqa: E402
-from strainwave.ui.app import MAX_CSV, create_app  # noqa: E402
-from strainwave.ui.server import bind, running  # noqa: E402
+from strainwave.errors import InputError
+from strainwave.io.canonical import design_key, params_to_dict
+from strainwave.io.config import load_preset, params_from_dict, preset_dir, preset_names
+from strainwave.params import spec
+from strainwave.ui import form, state
+from strainwave.ui.app import MAX_CSV, create_app
+from strainwave.ui.server import bind, running
 
 
 def seed_values() -> dict:

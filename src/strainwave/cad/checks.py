@@ -70,10 +70,12 @@ class SolidCheck:
 
     @property
     def relative_error(self) -> float:
+        """Volume of the solid over the independent estimate, minus 1."""
         return self.volume / self.estimate - 1.0
 
     @property
     def ok(self) -> bool:
+        """True when the part is valid, closed, has its solids and the expected volume."""
         return (
             self.valid
             and self.closed
@@ -357,6 +359,7 @@ class PolylineFlankProfile:
         return out
 
     def normal_factor(self, radius: FloatArray, side: int) -> FloatArray:
+        """Normal distance per unit half angle: the base radius (involute-like measure)."""
         return np.full(np.shape(radius), self.base_radius)
 
     def theta2(self, side: int) -> float:
@@ -366,10 +369,12 @@ class PolylineFlankProfile:
 
     @property
     def theta2_right(self) -> float:
+        """Half angle of the right flank on the pitch circle, rad."""
         return self.theta2(1)
 
     @property
     def theta2_left(self) -> float:
+        """Half angle of the left flank on the pitch circle, rad."""
         return self.theta2(-1)
 
 

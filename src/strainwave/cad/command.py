@@ -165,7 +165,7 @@ def run_cad(
                     part = build_wave_generator(result, wg_angle=phi_h)
             except StrainwaveError:
                 raise
-            except Exception as exc:  # OCC raises bare Standard_Failure subclasses
+            except Exception as exc:  # noqa: BLE001 - OCC raises bare Standard_Failure subclasses
                 raise CadError(f"building {label} failed: {type(exc).__name__}: {exc}") from None
             tick(f"built {label}")
             chk = check_solid(part)

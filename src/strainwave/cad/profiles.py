@@ -61,10 +61,12 @@ class EdgeSpec:
 
     @property
     def start(self) -> FloatArray:
+        """First point of the edge, (2,) mm."""
         return self.points[0]
 
     @property
     def end(self) -> FloatArray:
+        """Last point of the edge (the first for a periodic one), (2,) mm."""
         return self.points[0] if self.kind == "periodic" else self.points[-1]
 
 

@@ -120,6 +120,7 @@ def backlash_curves_figure(result) -> Figure:
 
 @styled
 def meshing_intervals_figure(result) -> Figure:
+    """Meshing intervals of every section, spatial against planar."""
     fig = Figure(figsize=(7.0, 0.45 * len(result.sections) + 1.6), layout="constrained")
     plot_meshing_intervals(result, fig.add_subplot())
     return fig
@@ -127,6 +128,7 @@ def meshing_intervals_figure(result) -> Figure:
 
 @styled
 def section_parameters_figure(result) -> Figure:
+    """The fitted CS per section (theta2, space width, x2 ...) along the axis."""
     fig = Figure(figsize=(6.0, 6.6), layout="constrained")
     axs = fig.subplots(len(QUANTITIES), 1, sharex=True)
     for ax, q in zip(axs, QUANTITIES, strict=True):
@@ -145,6 +147,7 @@ def section_parameters_figure(result) -> Figure:
 
 @styled
 def fit_deviation_figure(result) -> Figure:
+    """Deviation of the CS flank from the conjugate points per section."""
     fig = Figure(figsize=(8.0, 3.8), layout="constrained")
     plot_fit_deviation(result, fig.add_subplot())
     return fig
@@ -152,6 +155,7 @@ def fit_deviation_figure(result) -> Figure:
 
 @styled
 def neutral_curves_figure(result) -> Figure:
+    """The deformed neutral curves of the sections and their radial displacement."""
     fig = Figure(figsize=(10.0, 4.4), layout="constrained")
     a, b = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.0, 1.45]})
     plot_neutral_curves(result, a)

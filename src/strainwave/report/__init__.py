@@ -11,7 +11,7 @@ from .checks import Check, design_checks
 __all__ = ["Check", "design_checks", "write_bundle"]
 
 
-def write_bundle(*args, **kwargs):  # noqa: ANN002, ANN003, ANN201
+def write_bundle(*args, **kwargs):
     """See :func:`strainwave.report.bundle.write_bundle` (imported lazily)."""
     from .bundle import write_bundle as _write
 

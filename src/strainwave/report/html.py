@@ -201,7 +201,7 @@ def _comparison_html(result: DesignResult) -> str:
     rows = []
     for s in result.sections:
 
-        def span(fl):  # noqa: ANN001, ANN202
+        def span(fl):
             return sum(b - a for a, b in fl[1].mesh_intervals)
 
         bad_p = s.planar_flanks[1].interference_intervals

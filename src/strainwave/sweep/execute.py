@@ -190,7 +190,7 @@ class Executor:
                     row = fut.result()
                 except KilledWorker as exc:
                     row = {"status": "KilledWorker", "error": f"the design killed workers: {exc}"}
-                except Exception as exc:
+                except Exception as exc:  # noqa: BLE001 - any worker-side failure, one line
                     raise StrainwaveError(
                         f"a Dask worker could not run the design ({type(exc).__name__}: {exc}); "
                         "is strainwave installed on every worker?"

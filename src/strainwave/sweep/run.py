@@ -98,7 +98,7 @@ def output_dir(path: str | os.PathLike[str], force: bool) -> OutputDir:
 
 def _need_pyarrow() -> None:
     try:
-        import pyarrow  # noqa: F401
+        import pyarrow
         import pyarrow.parquet  # noqa: F401
     except ImportError as exc:
         raise StrainwaveError(

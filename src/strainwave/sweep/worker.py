@@ -177,7 +177,7 @@ def evaluate(
             chk = design_checks(result)
     except StrainwaveError as exc:
         return {"status": type(exc).__name__, "error": _one_line(exc)}
-    except Exception as exc:  # a bug of ours, still one row: the sweep goes on
+    except Exception as exc:  # noqa: BLE001 - a bug of ours, still one row: the sweep goes on
         return {"status": type(exc).__name__, "error": f"internal error: {_one_line(exc)}"}
     row: dict[str, Any] = {"status": "ok", "error": None}
     row.update(_derived(rd, chk))

@@ -156,8 +156,7 @@ def _case_cams() -> list[CaseResult]:
     disc = TwoDiscShape(0.5, g.neutral_radius, math.radians(30))
     gam = np.array([disc.gamma])
     jumps = max(
-        abs(float(disc._disc(gam, k, disc._rc)[0] - disc._free(gam, k)[0]))  # noqa: SLF001
-        for k in range(3)
+        abs(float(disc._disc(gam, k, disc._rc)[0] - disc._free(gam, k)[0])) for k in range(3)
     )
     return [
         CaseResult(
