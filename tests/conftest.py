@@ -67,7 +67,51 @@ SLOW_TESTS = {
         "test_halving_every_step_moves_theta2_and_min_backlash_within_the_bounds",
     ): ("a design at twice every resolution (~2 s)"),
     ("test_sweep.py", "test_report_has_heat_map_and_responses"): "draws the sweep report (~2 s)",
+    ("test_load_sharing.py", "test_loaded_teeth_monotone_and_stiffening"): "load cases (~2 s)",
+    ("test_load_cli.py", "test_torque_beyond_ratcheting_exit_3_nothing_written"): (
+        "a ratcheting search through the CLI (~1.3 s)"
+    ),
+    ("test_reliability.py", "test_mutated_seed_quick"): "12 CLI runs (~1.2 s); the corpus stays",
+    ("test_exports.py", "test_ring_outline_is_every_space_rotated"): "whole ring outlines (~1.3 s)",
+    ("test_seed.py", "test_exact_kinematics_agrees_with_first_order"): (
+        "a second design of the seed (~1.1 s); test_kinematics_spread covers the models"
+    ),
+    ("test_ui.py", "test_strainwave_ui_starts_on_loopback_prints_its_url_and_stops"): (
+        "starts the server as a process (~1 s)"
+    ),
+    # real-process CLI runs: the in-process replay (test_reliability.py) covers the same inputs
+    ("test_inputs_cli.py", "test_cli_bad_input_one_line_no_output"): "three CLI processes (~2 s)",
+    ("test_inputs_cli.py", "test_cli_missing_file_and_unknown_preset"): "CLI processes (~1.4 s)",
+    ("test_output_safety.py", "test_cad_runs_record_their_solids_and_drop_stale_ones"): (
+        "design --cad and cad runs with a faked CAD (~3 s); the stale-solids test stays quick"
+    ),
+    # the property test of the invariants (25 generated designs, ~4.3 s) and its design-rate
+    # figure run in CI; the quick run keeps the invariant checks on every preset
+    ("test_invariants.py", "test_random_valid_designs_satisfy_the_invariants"): (
+        "25 generated designs (~4.3 s)"
+    ),
+    ("test_invariants.py", "test_random_valid_designs_mostly_design"): (
+        "reads the figure of the property test above"
+    ),
 }
+
+
+#: Modules all of whose tests are slow (module-level ``pytestmark``); the quick run does not
+#: even import them (CAD kernels, Playwright, Dask clusters: ~7 s of imports).
+SLOW_MODULES = {
+    "test_cad.py",
+    "test_cad_models.py",
+    "test_cad_wg.py",
+    "test_inspection_cad.py",
+    "test_ui_browser.py",
+    "test_sweep_dask.py",
+}
+
+
+def pytest_ignore_collect(collection_path, config):
+    if collection_path.name in SLOW_MODULES and config.getoption("markexpr") == "not slow":
+        return True
+    return None
 
 
 def pytest_collection_modifyitems(config, items):

@@ -94,8 +94,8 @@ def test_a_shift_that_points_the_tooth_is_a_named_error(seed):
         )
 
 
-def test_chosen_compensation_is_the_result(seed):
-    r = design(load_preset("seed-L80-flexspline-shift"))
+def test_chosen_compensation_is_the_result(seed, preset_result):
+    r = preset_result("seed-L80-flexspline-shift")
     assert r.params.cup.compensation.value == "flexspline_shift"
     for s in r.sections:
         assert s.profile == r.planar.profile  # one planar CS everywhere

@@ -11,8 +11,6 @@ from pathlib import Path
 
 import pytest
 
-from strainwave import design, load_preset
-
 DATA = Path(__file__).parent / "data" / "golden"
 GOLD = json.loads((DATA / "presets_raw.json").read_text())
 
@@ -44,15 +42,15 @@ FAST = [n for n in GOLD if not n.startswith("dcta")]
 
 
 @pytest.mark.parametrize("name", FAST)
-def test_preset_figures_unchanged(name):
-    got = json.loads(json.dumps(_raw()(design(load_preset(name)))))
+def test_preset_figures_unchanged(name, preset_result):
+    got = json.loads(json.dumps(_raw()(preset_result(name))))
     _compare(got, GOLD[name], name)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", [n for n in GOLD if n.startswith("dcta")])
-def test_dcta_figures_unchanged(name):
-    got = json.loads(json.dumps(_raw()(design(load_preset(name)))))
+def test_dcta_figures_unchanged(name, preset_result):
+    got = json.loads(json.dumps(_raw()(preset_result(name))))
     _compare(got, GOLD[name], name)
 
 

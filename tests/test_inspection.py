@@ -202,11 +202,9 @@ def test_topography_is_the_theta2_difference_times_the_base_radius(seed80):
         assert f[0] == 0.0 and f[-1] == pytest.approx(8.32)
 
 
-def test_seed_l80_taper_per_flank():
+def test_seed_l80_taper_per_flank(seed80):
     """The sentence of issue 14: ~20 um of opposite taper, 0.48 um off a straight line."""
-    from strainwave import design, load_preset
-
-    r = design(load_preset("seed-L80"))
+    r = seed80
     out = {side: lead.lead_modification(r, side) for side in (1, -1)}
     for side, lf in out.items():
         print(side, lf.summary())

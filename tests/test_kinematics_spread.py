@@ -60,8 +60,8 @@ def test_spread_against_the_two_models_own_designs(name, lo, hi, status):
     assert f"in section {len(ex.sections)}; the design uses exact" in check.message
 
 
-def test_results_json_reports_the_spread_per_section():
-    r = design(load_preset("robot-ratio50"))
+def test_results_json_reports_the_spread_per_section(preset_result):
+    r = preset_result("robot-ratio50")
     d = json.loads(dumps_result(r))
     assert d["inputs"]["kinematics"] == "exact"
     s9 = d["sections"][-1]

@@ -8,7 +8,7 @@ import jsonschema
 import numpy as np
 import pytest
 
-from strainwave import design, load_preset
+from strainwave import load_preset
 from strainwave.io.canonical import params_to_dict
 from strainwave.io.config import params_from_dict, preset_names
 from strainwave.io.results import (
@@ -38,8 +38,8 @@ def test_params_to_dict_is_the_inverse_of_the_loader(name):
 
 
 @pytest.mark.parametrize("name", FAST)
-def test_results_round_trip(name):
-    r = design(load_preset(name))
+def test_results_round_trip(name, preset_result):
+    r = preset_result(name)
     d, back = _roundtrip(r)
     jsonschema.validate(d, results_schema())
     assert back.params == r.params
@@ -81,8 +81,8 @@ def test_dcta_results_round_trip(dcta):
     assert dev.max() < 1e-9  # mm: the nodes carry 15 significant digits
 
 
-def test_loads_result_rejects_other_schema_versions():
-    d = result_to_dict(design(load_preset("seed-L80")))
+def test_loads_result_rejects_other_schema_versions(seed80):
+    d = result_to_dict(seed80)
     d["schema_version"] = 99
     with pytest.raises(ValueError, match="schema_version 99"):
         loads_result(json.dumps(d))

@@ -116,8 +116,8 @@ def test_engaged_pairs(seed80):
     assert seed80.engaged_pairs_spatial["mean"] > seed80.engaged_pairs_planar["mean"]
 
 
-def test_four_roller_section5():
-    r = design(load_preset("seed-L80-four-roller"))
+def test_four_roller_section5(preset_result):
+    r = preset_result("seed-L80-four-roller")
     assert DEG(r.section(5).theta2) == pytest.approx(1.0656, abs=0.0005)
 
 

@@ -173,8 +173,8 @@ def test_two_disc_continuous_at_wrap_limits(wrap):
     assert abs(fa.normal_angle[0] - fb.normal_angle[0]) < 1e-8
 
 
-def test_two_disc_design_and_bad_wrap():
-    r = design(load_preset("seed-L80-two-disc"))
+def test_two_disc_design_and_bad_wrap(preset_result):
+    r = preset_result("seed-L80-two-disc")
     assert all(s.flanks[1].mesh_interval for s in r.sections)
     assert r.meshing_zone["spatial"] > 1.5 * r.meshing_zone["planar"]
     text = preset_text("seed-L80-two-disc").replace("wrap_angle_deg = 30.0", "wrap_angle_deg = 2")
@@ -271,7 +271,7 @@ def test_first_order_curve_unchanged_by_refactor():
     assert float(c.frame(np.array([0.0])).radius[0]) == pytest.approx(50.875)
 
 
-def test_each_generator_reports_displacement_inextensibility_and_mu():
+def test_each_generator_reports_displacement_inextensibility_and_mu(preset_result):
     from strainwave.io.results import result_to_dict
 
     out = {}
@@ -282,7 +282,7 @@ def test_each_generator_reports_displacement_inextensibility_and_mu():
         "seed-L80-two-disc",
         "seed-L80-measured",
     ):
-        nc = result_to_dict(design(load_preset(name)))["sections"][4]["neutral_curve"]
+        nc = result_to_dict(preset_result(name))["sections"][4]["neutral_curve"]
         assert nc["max_displacement_mm"] == pytest.approx(0.5, abs=1e-6), name
         assert len(nc["mu_deg"]) == 37 and nc["mu_deg"][18] == [0.0, 0.0], name
         out[name] = nc
