@@ -222,16 +222,10 @@ def loads_config(text: str, source: str = "<string>", base_dir: Path | None = No
 
 def load_config(path: str | Path) -> DesignParams:
     """Read and validate a TOML design file."""
-    p = Path(path)
-    try:
-        raw = p.read_bytes()
-    except OSError as exc:
-        raise InputError(str(p), f"cannot read: {exc.strerror}") from None
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise InputError(str(p), "not UTF-8 text") from None
-    return loads_config(text, str(p), p.parent)
+    from .source import read_source  # the one reader: bytes once, strict UTF-8
+
+    src = read_source(str(path))
+    return loads_config(src.text, src.name, src.base_dir)
 
 
 def preset_dir() -> Path:

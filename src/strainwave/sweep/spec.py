@@ -156,16 +156,10 @@ def read_spec_source(path: str | None, example: str | None) -> tuple[str, str, P
         return example_text(example), f"example {example}", Path(".")
     if not path:
         raise InputError("SPEC", "give a SPEC.toml file or --example NAME (see docs/sweep.md)")
-    p = Path(path)
-    try:
-        raw = p.read_bytes()
-    except OSError as exc:
-        raise InputError(str(p), f"cannot read: {exc.strerror}") from None
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise InputError(str(p), "not UTF-8 text") from None
-    return text, str(p), p.parent
+    from ..io.source import read_source  # the one reader: bytes once, strict UTF-8
+
+    src = read_source(path)
+    return src.text, src.name, src.base_dir
 
 
 def load_spec(path: str | None, example: str | None = None) -> SweepSpec:
