@@ -23,17 +23,24 @@ def _raw():
     return ns["raw"]
 
 
-def _compare(a, b, path=""):
+# Backlash figures are differences of CS-frame coordinates of about 50 mm, whose own rounding
+# is 7e-15 mm: since the backlash kernel evaluates in the tooth's axis frame (issue 11) they
+# agree with the recording to 1e-12 mm (1e-9 um) absolute, not 1e-12 of their own size
+# (a minimum backlash of 1e-8 mm at a conjugate contact).  Every other float: 1e-12 relative.
+BACKLASH_ABS_MM = {"min_backlash": 1e-12, "backlash_finite_sum": 1e-12 * 3600}
+
+
+def _compare(a, b, path="", abs_tol=1e-15):
     if isinstance(a, dict):
         assert set(a) == set(b), f"{path}: keys {sorted(set(a) ^ set(b))}"
         for k in a:
-            _compare(a[k], b[k], f"{path}.{k}")
+            _compare(a[k], b[k], f"{path}.{k}", BACKLASH_ABS_MM.get(k, abs_tol))
     elif isinstance(a, list):
         assert len(a) == len(b), f"{path}: length {len(a)} != {len(b)}"
         for i, (x, y) in enumerate(zip(a, b, strict=True)):
-            _compare(x, y, f"{path}[{i}]")
+            _compare(x, y, f"{path}[{i}]", abs_tol)
     elif isinstance(a, float) and isinstance(b, float):
-        assert math.isclose(a, b, rel_tol=1e-12, abs_tol=1e-15), f"{path}: {a!r} != {b!r}"
+        assert math.isclose(a, b, rel_tol=1e-12, abs_tol=abs_tol), f"{path}: {a!r} != {b!r}"
     else:
         assert a == b, f"{path}: {a!r} != {b!r}"
 

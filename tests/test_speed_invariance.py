@@ -195,3 +195,93 @@ def test_swept_flank_refuses_a_flank_that_is_not_radially_monotone():
     curve = section_curve(p, 1.0)
     with pytest.raises(GeometryError):
         SweptFlank(curve, Folded(), 100, 102, np.radians(np.linspace(-5, 5, 11)))
+
+
+# --- the backlash maps (analysis/backlash.py): the CS-frame evaluation it replaced ------------
+
+
+def reference_backlash_curves(curve, flank, phi, z1, z2, profiles, samples):
+    """The backlash kernel before issue 11's second pass, verbatim: every flank sample placed
+    in the CS frame (:func:`flank_in_space`), radii by ``hypot``, circle crossings found one by
+    one, the tip-relieved profile by ``_relieved_min``."""
+    from strainwave.analysis.backlash import (
+        CircularSplineProfile,
+        _refined_min,
+        _relieved_min,
+        flank_in_space,
+    )
+    from strainwave.geometry.involute import inv
+
+    phi = np.asarray(phi, dtype=float)
+    out = np.full((len(profiles), phi.size), np.inf)
+    side = flank.side
+    t = flank.samples(samples)
+    placed = flank_in_space(curve, flank, phi, z1, z2, t, min(p.tip_radius for p in profiles))
+    if placed is None:
+        return out
+    idx, r, zeta = placed
+    for k, prof in enumerate(profiles):
+        if isinstance(prof, CircularSplineProfile):
+            rb = prof.base_radius
+            tt = np.sqrt(np.maximum((r / rb) ** 2 - 1.0, 0.0))
+            delta = (
+                prof.theta2(side) + float(inv(prof.pressure_angle)) - (tt - np.arctan(tt)) - zeta
+            ) * rb
+            if prof.tip_relief > 0.0:
+                out[k, idx] = _relieved_min(prof, r, delta, t)
+                continue
+        else:
+            delta = (prof.half_angle(r, side) - zeta) * prof.normal_factor(r, side)
+        inside = (r >= prof.tip_radius) & (r <= prof.root_radius)
+        best = _refined_min(np.where(inside, delta, np.inf), t)
+        for bound in (prof.tip_radius, prof.root_radius):
+            below = r < bound
+            rows, cols = np.nonzero(below[:, :-1] != below[:, 1:])
+            if rows.size:
+                r0, r1 = r[rows, cols], r[rows, cols + 1]
+                w = (bound - r0) / (r1 - r0)
+                d = delta[rows, cols] * (1 - w) + delta[rows, cols + 1] * w
+                np.minimum.at(best, rows, d)
+        out[k, idx] = best
+    return out
+
+
+@pytest.mark.parametrize(
+    "name, tol_mm",
+    [
+        ("seed-L80", 1e-12),
+        ("seed-L50", 1e-12),
+        ("seed-L80-four-roller", 1e-12),
+        ("s-tooth-100-102", 1e-9),
+    ],
+)
+def test_backlash_kernel_equals_the_cs_frame_evaluation(name, tol_mm, preset_result):
+    """Every section, both flanks, spatial and planar CS (and a tip-relieved CS on seed-L80):
+    the same disengaged positions and backlash to 1e-12 mm (the coordinates are ~50 mm, their
+    rounding 7e-15 mm; the kernel works in the tooth's axis frame, so it rounds differently).
+    The S tooth's conjugate CS gets 1e-9 mm: its half angle eta(R) is steep where the flank
+    turns into the root fillet, which multiplies a one-ulp change of a radius (its largest
+    difference, 1.9e-10 mm, is at a gap of 0.09 mm, far from contact)."""
+    from strainwave.analysis.backlash import backlash_curves
+    from strainwave.conjugate.section import flank_sampling
+    from strainwave.kinematics.section import wg_angle_grid
+
+    r = preset_result(name)
+    p, g = r.params, r.geometry
+    phi, _ = wg_angle_grid(g.wave_count, p.analysis.backlash_step)
+    samp = flank_sampling(p)
+    worst, compared = 0.0, 0
+    for s, curve in zip(r.sections, r.curves, strict=True):
+        profs = [s.profile, r.planar.profile]
+        if name == "seed-L80":
+            profs.append(dataclasses.replace(s.profile, tip_relief=0.005, tip_relief_length=0.06))
+        for side in (1, -1):
+            fl = samp.full[side]
+            want = reference_backlash_curves(curve, fl, phi, g.z1, g.z2, profs, samp.n_backlash)
+            got = backlash_curves(curve, fl, phi, g.z1, g.z2, profs, samp.n_backlash)
+            assert np.array_equal(np.isfinite(got), np.isfinite(want))
+            f = np.isfinite(want)
+            compared += int(f.sum())
+            worst = max(worst, float(np.max(np.abs(got[f] - want[f]), initial=0.0)))
+    assert compared > 1000
+    assert worst < tol_mm, f"{name}: max |diff| {worst:.3e} mm"

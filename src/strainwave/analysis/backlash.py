@@ -22,10 +22,10 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from ..conventions import FloatArray
+from ..conventions import FloatArray, rotate
 from ..geometry.involute import inv
 from ..kinematics.motion import tooth_to_cs, tooth_to_cs_xy, wg_angle
-from ..kinematics.neutral_curve import NeutralCurve
+from ..kinematics.neutral_curve import CurveFrame, NeutralCurve
 
 __all__ = [
     "CSProfile",
@@ -149,6 +149,7 @@ def backlash_curves(
     z2: int,
     profiles: list[CSProfile],
     samples: int,
+    frame: CurveFrame | None = None,
 ) -> FloatArray:
     """Backlash j(phi) of one flank against several CS profiles.
 
@@ -159,48 +160,135 @@ def backlash_curves(
     phi : (n,) rad, material angles.
     profiles : CS profiles to test (e.g. the spatial section profile and the planar one).
     samples : points on the flank.
+    frame : ``curve.frame(phi)`` when the caller has it already (both flanks of a section
+        share it).
 
     Returns
     -------
     (len(profiles), n) mm; ``+inf`` where the tooth is disengaged.
+
+    Notes
+    -----
+    The same gap as :func:`flank_in_space` gives, evaluated in the tooth's axis frame: a flank
+    point ``p`` lies at ``R(a) (p + B')`` with ``B'`` the tooth's base point turned back by the
+    axis angle ``a``, so its radius is ``|p + B'|`` and its polar angle ``a + angle(p + B')``
+    (two passes over the samples instead of eight).  Radii are compared squared.  Where a row
+    of samples is radially monotone (the FS flank always is in practice) the tip / root circle
+    crossings follow from counts; other rows take the general path.  The result equals the
+    straightforward evaluation to rounding (1e-12 mm, tests/test_speed_invariance.py).
     """
     phi = np.asarray(phi, dtype=float)
     out = np.full((len(profiles), phi.size), np.inf)
     side = flank.side
     t = flank.samples(samples)
-    placed = flank_in_space(curve, flank, phi, z1, z2, t, min(p.tip_radius for p in profiles))
+    frame = curve.frame(phi) if frame is None else frame
+    tip = min(p.tip_radius for p in profiles)
+    root = max(p.root_radius for p in profiles)
+    pts = flank.points(t)
+    placed = _placed_base(frame, wg_angle(phi, z1, z2), pts[-1], z2, tip)
     if placed is None:
         return out
-    idx, r, zeta = placed
+    idx, ux, uy, offset = placed
+    px, py = pts[:, 0], pts[:, 1]
+    m = t.size
+    for a in range(0, idx.size, _BLOCK):
+        b = min(a + _BLOCK, idx.size)
+        u = px[None, :] + ux[a:b, None]
+        v = py[None, :] + uy[a:b, None]
+        r2 = u * u + v * v
+        lo, hi = 0, m  # the columns of the block's CS band, one more each side
+        monotone = bool(np.all(r2[:, 1:] > r2[:, :-1]))  # every row (the general rule)
+        if monotone:
+            lo = max(int(np.count_nonzero(r2 < tip * tip, axis=1).min()) - 1, 0)
+            hi = min(int(np.count_nonzero(r2 <= root * root, axis=1).max()) + 1, m)
+            u, v, r2 = u[:, lo:hi], v[:, lo:hi], r2[:, lo:hi]
+        zeta = np.arctan2(u, v)
+        zeta += offset[a:b, None]
+        if side < 0:
+            np.negative(zeta, out=zeta)
+        out[:, idx[a:b]] = _window_min(profiles, side, r2, zeta, t[lo:hi], monotone)
+    return out
+
+
+# rows per block of the backlash evaluation: a block's arrays stay in the core's cache and its
+# column window is the union of its rows' CS bands (47 % of the samples for seed-L80)
+_BLOCK = 512
+
+
+def _window_min(
+    profiles: list[CSProfile],
+    side: int,
+    r2: FloatArray,
+    zeta: FloatArray,
+    t: FloatArray,
+    monotone: bool,
+) -> FloatArray:
+    """Backlash of one block of positions against each profile from the squared radii ``r2``
+    and the angles ``zeta`` of the flank samples ``t``: a window of the flank's samples whose
+    first column lies below every profile's tip circle (or is the flank's first sample) and
+    whose last above every root circle (or is its last), so that each row's band and its circle
+    crossings lie inside it.  ``monotone``: every row's radii increase along the flank."""
+    out = np.empty((len(profiles), r2.shape[0]))
+    r: FloatArray | None = None  # radii, only where a profile needs them
     inv_r: dict[float, FloatArray] = {}  # involute function of every radius, per base circle
     for k, prof in enumerate(profiles):
+        same = [i for i in range(k) if profiles[i] is prof]
+        if same:  # one profile given twice (a variant against the planar CS on both counts)
+            out[k] = out[same[0]]
+            continue
         if isinstance(prof, CircularSplineProfile):
             rb = prof.base_radius
             if rb not in inv_r:
-                tt = np.sqrt(np.maximum((r / rb) ** 2 - 1.0, 0.0))
+                tt = np.sqrt(np.maximum(r2 * (1.0 / (rb * rb)) - 1.0, 0.0))
                 inv_r[rb] = tt - np.arctan(tt)
-            eta0 = prof.theta2(side) + float(inv(prof.pressure_angle))
-            delta = (eta0 - inv_r[rb] - zeta) * rb  # (k, m) mm
-            if prof.tip_relief > 0.0:
-                out[k, idx] = _relieved_min(prof, r, delta, t)
-                continue
+            delta = (prof.theta2(side) + float(inv(prof.pressure_angle)) - inv_r[rb] - zeta) * rb
         else:
+            r = np.sqrt(r2) if r is None else r
             delta = (prof.half_angle(r, side) - zeta) * prof.normal_factor(r, side)
-        inside = (r >= prof.tip_radius) & (r <= prof.root_radius)
-        vals = np.where(inside, delta, np.inf)
-        best = _refined_min(vals, t)
+        if isinstance(prof, CircularSplineProfile) and prof.tip_relief > 0.0:
+            r = np.sqrt(r2) if r is None else r
+            out[k] = _relieved_min(prof, r, delta, t)
+            continue
+        inside = (r2 >= prof.tip_radius**2) & (r2 <= prof.root_radius**2)
+        best = _refined_min(np.where(inside, delta, np.inf), t)
         # add the exact crossings of the tip and root circles (linear interpolation)
         for bound in (prof.tip_radius, prof.root_radius):
-            below = r < bound
-            cross = below[:, :-1] != below[:, 1:]
-            rows, cols = np.nonzero(cross)
+            below = r2 < bound * bound
+            if monotone:  # one crossing per row at most, after the row's last sample below
+                n_below = np.count_nonzero(below, axis=1)
+                rows = np.nonzero((n_below > 0) & (n_below < r2.shape[1]))[0]
+                cols = n_below[rows] - 1
+            else:
+                rows, cols = np.nonzero(below[:, :-1] != below[:, 1:])
             if rows.size:
-                r0, r1 = r[rows, cols], r[rows, cols + 1]
+                r0, r1 = np.sqrt(r2[rows, cols]), np.sqrt(r2[rows, cols + 1])
                 w = (bound - r0) / (r1 - r0)
                 d = delta[rows, cols] * (1 - w) + delta[rows, cols + 1] * w
                 np.minimum.at(best, rows, d)
-        out[k, idx] = best
+        out[k] = best
     return out
+
+
+def _placed_base(
+    frame: CurveFrame, phi_h: FloatArray, tip: FloatArray, z2: int, r_min_tip: float
+) -> tuple[np.ndarray, FloatArray, FloatArray, FloatArray] | None:
+    """Each position's tooth base point in the tooth's axis frame (see
+    :func:`backlash_curves`): ``(idx, ux, uy, offset)`` for the positions ``idx`` whose flank
+    tip point ``tip`` lies beyond ``r_min_tip``, a flank point ``p`` then sitting at radius
+    ``|p + (ux, uy)|`` (mm) and at the angle ``offset + atan2(p_x + ux, p_y + uy)`` from the
+    axis of the CS space the tooth sits in (rad).  None when no position reaches ``r_min_tip``."""
+    ang = phi_h + frame.normal_angle
+    c, s = np.cos(ang), np.sin(ang)
+    bx, by = rotate(frame.point[:, 0], frame.point[:, 1], phi_h)  # the tooth's base point
+    ux, uy = bx * c - by * s, bx * s + by * c  # ... turned back by the tooth axis angle
+    tx, ty = tip[0] + ux, tip[1] + uy
+    idx = np.nonzero(tx * tx + ty * ty > r_min_tip * r_min_tip)[0]
+    if idx.size == 0:
+        return None
+    # which space the tooth sits in: nearest to the tooth's neutral point
+    centre = phi_h[idx] + frame.polar_angle[idx]
+    space = np.round(centre * z2 / (2 * math.pi))
+    return idx, ux[idx], uy[idx], ang[idx] - (2 * math.pi / z2) * space
 
 
 def flank_in_space(

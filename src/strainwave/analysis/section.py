@@ -62,10 +62,10 @@ def analyse_section(
     pflanks: dict[int, FlankAnalysis] = {}
     conj: dict[int, tuple[float, float] | None] = {}
     masks: dict[str, dict[int, np.ndarray]] = {"spatial": {}, "planar": {}}
+    frame = curve.frame(phi)  # both flanks' positions
     for side in (1, -1):
-        j = backlash_curves(
-            curve, full[side], phi, geom.z1, geom.z2, [profile, planar_profile], n_backlash
-        )
+        profs = [profile, planar_profile]
+        j = backlash_curves(curve, full[side], phi, geom.z1, geom.z2, profs, n_backlash, frame)
         flanks[side] = flank_analysis(side, j[0], phi, threshold)
         pflanks[side] = flank_analysis(side, j[1], phi, threshold)
         masks["spatial"][side] = meshing_mask(j[0], threshold)
