@@ -285,3 +285,45 @@ def test_backlash_kernel_equals_the_cs_frame_evaluation(name, tol_mm, preset_res
             worst = max(worst, float(np.max(np.abs(got[f] - want[f]), initial=0.0)))
     assert compared > 1000
     assert worst < tol_mm, f"{name}: max |diff| {worst:.3e} mm"
+
+
+# --- the envelopes of all sections in one root-finder call (conjugate/envelope.py) -----------
+
+
+@pytest.mark.parametrize("name", ["seed-L80", "seed-L80-four-roller", "s-tooth-100-102"])
+def test_section_envelopes_equal_one_solve_per_section(name):
+    """One root-finder call for every section gives the roots, points, residuals and iteration
+    counts of one call per section, bit for bit (Chandrupatla's iterations are per element)."""
+    from strainwave.conjugate.section import both_envelopes, flank_sampling, section_envelopes
+    from strainwave.kinematics.section import section_curve, section_deformations
+    from strainwave.tolerances import DEFAULT_TOLERANCES as tol
+
+    p = load_preset(name)
+    g = p.gear.geometry
+    pos, w0s = section_deformations(p)
+    samp = flank_sampling(p)
+    curves = [section_curve(p, w, tol, pos[k]) for k, w in enumerate(w0s)]
+    many = section_envelopes(curves, samp, g, tol, [f"s{k}" for k in range(len(curves))])
+    for env, curve in zip(many, curves, strict=True):
+        one = both_envelopes(curve, samp.active, samp.t_active, g, tol)
+        for side in (1, -1):
+            a, b = env[side], one[side]
+            for f in ("t", "phi", "points", "all_roots"):
+                assert np.array_equal(getattr(a, f), getattr(b, f)), f
+            assert (a.residual, a.iterations, a.success) == (b.residual, b.iterations, b.success)
+
+
+def test_section_envelopes_name_the_section_without_contact():
+    from strainwave.conjugate.section import flank_sampling, section_envelopes
+    from strainwave.errors import DesignError
+    from strainwave.kinematics.neutral_curve import RigidCircle
+    from strainwave.kinematics.section import section_curve, section_deformations
+    from strainwave.tolerances import DEFAULT_TOLERANCES as tol
+
+    p = load_preset("seed-L80")
+    g = p.gear.geometry
+    pos, w0s = section_deformations(p)
+    good = section_curve(p, w0s[0], tol, pos[0])
+    rigid = RigidCircle(good.neutral_radius, 0.0)  # an undeformed FS never meets the CS
+    with pytest.raises(DesignError, match="^second: no conjugate contact"):
+        section_envelopes([good, rigid], flank_sampling(p), g, tol, ["first", "second"])

@@ -34,10 +34,10 @@ from .conjugate.section import (
     flank_sampling,
     kinematics_spread,
     section_conjugate,
+    section_envelopes,
 )
 from .enums import Compensation
 from .geometry.flanks import fs_flanks
-from .kinematics.neutral_curve import NeutralCurve
 from .kinematics.section import (
     neutral_curve_report,
     section_curve,
@@ -93,14 +93,17 @@ def design(
     n = len(w0s)
 
     # 1. per section: the deformed neutral curve, the envelope and the CS flank
-    curves: list[NeutralCurve] = []
+    if progress:
+        progress(0, 2 * n, "neutral curves and envelopes")
+    curves = [section_curve(params, w0, tolerances, positions[k]) for k, w0 in enumerate(w0s)]
+    labels = [f"section {k + 1} (w0 = {w0:.4f} mm)" for k, w0 in enumerate(w0s)]
+    envs = section_envelopes(curves, sampling, geom, tolerances, labels)  # one solve for all
     partial: list[dict[str, Any]] = []
-    for k, w0 in enumerate(w0s):
+    for k in range(n):
         if progress:
             progress(k, 2 * n, f"section {k + 1}: envelope and fit")
-        curves.append(section_curve(params, w0, tolerances, positions[k]))
-        label = f"section {k + 1} (w0 = {w0:.4f} mm)"
-        partial.append(section_conjugate(params, curves[k], sampling, phi, tolerances, label))
+        args = (params, curves[k], sampling, phi, tolerances, labels[k], envs[k])
+        partial.append(section_conjugate(*args))
     attach_involute_profiles(params, partial)
     ref = (an.planar_reference_section or (params.cup.reference_index + 1)) - 1
     planar = PlanarResult(ref + 1, partial[ref]["profile"], partial[ref]["e2"], partial[ref]["x2"])

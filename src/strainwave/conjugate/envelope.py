@@ -23,10 +23,16 @@ from scipy.optimize import elementwise
 from ..conventions import FloatArray
 from ..errors import DesignError
 from ..kinematics.motion import meshing_function, tooth_to_cs_pairwise
-from ..kinematics.neutral_curve import NeutralCurve
+from ..kinematics.neutral_curve import CurveFrame, NeutralCurve
 from ..tolerances import DEFAULT_TOLERANCES, Tolerances
 
-__all__ = ["Flank", "EnvelopeResult", "solve_envelope", "solve_envelopes"]
+__all__ = [
+    "Flank",
+    "EnvelopeResult",
+    "solve_envelope",
+    "solve_envelopes",
+    "solve_section_envelopes",
+]
 
 
 class Flank(Protocol):
@@ -134,35 +140,71 @@ def solve_envelopes(
     tolerances: Tolerances = DEFAULT_TOLERANCES,
 ) -> list[EnvelopeResult]:
     """:func:`solve_envelope` for several flanks at once (one vectorised root-finder call)."""
+    return solve_section_envelopes(
+        [curve],
+        flanks,
+        t,
+        z1,
+        z2,
+        binding_base_radius=binding_base_radius,
+        waves=waves,
+        tolerances=tolerances,
+    )[0]
+
+
+def solve_section_envelopes(
+    curves: Sequence[NeutralCurve],
+    flanks: Sequence[Flank],
+    t: FloatArray,
+    z1: int,
+    z2: int,
+    *,
+    binding_base_radius: float,
+    waves: int = 2,
+    tolerances: Tolerances = DEFAULT_TOLERANCES,
+    labels: Sequence[str] | None = None,
+) -> list[list[EnvelopeResult]]:
+    """:func:`solve_envelopes` for the same flanks on several neutral curves (the sections of a
+    design) in one root-finder call: ``out[i][n]`` is flank ``n`` on ``curves[i]``.
+
+    Each root is refined on its own (the bracketing method's iterations and termination are
+    per element), so the result is bit for bit that of one call per curve; the iteration count
+    reported is, as there, the largest over the curve's roots.  ``labels[i]`` prefixes the
+    error of a curve without conjugate contact.
+    """
     t = np.asarray(t, dtype=float)
     k = z1 / z2
     half = math.pi / waves
     n_grid = max(int(math.ceil(2 * half / tolerances.bracket_step)), 8)
     grid = np.linspace(-half, half, n_grid + 1)
-    frame = curve.frame(grid)
+    pts = [(flank.points(t), flank.tangents(t)) for flank in flanks]
     parts = []
-    for n, flank in enumerate(flanks):
-        p, p_t = flank.points(t), flank.tangents(t)
-        sign = np.sign(meshing_function(frame, k, p, p_t))  # (m, n)
-        i_t, j = np.nonzero(sign[:, :-1] * sign[:, 1:] < 0)
-        if i_t.size == 0:
-            raise DesignError(
-                "no conjugate contact: the equation of meshing has no root over the "
-                "half-wave; increase the deformation (wave_generator."
-                "deformation_coefficient) or check the tooth data"
-            )
-        parts.append((np.full(i_t.size, n), i_t, j, p[i_t], p_t[i_t]))
-    which = np.concatenate([q[0] for q in parts])
-    i_t = np.concatenate([q[1] for q in parts])
-    j = np.concatenate([q[2] for q in parts])
-    pt = np.concatenate([q[3] for q in parts])
-    ptt = np.concatenate([q[4] for q in parts])
+    for i, curve in enumerate(curves):
+        frame = curve.frame(grid)
+        for n, (p, p_t) in enumerate(pts):
+            sign = np.sign(meshing_function(frame, k, p, p_t))  # (m, n)
+            i_t, j = np.nonzero(sign[:, :-1] * sign[:, 1:] < 0)
+            if i_t.size == 0:
+                label = f"{labels[i]}: " if labels else ""
+                raise DesignError(
+                    f"{label}no conjugate contact: the equation of meshing has no root over "
+                    "the half-wave; increase the deformation (wave_generator."
+                    "deformation_coefficient) or check the tooth data"
+                )
+            parts.append((np.full(i_t.size, i), np.full(i_t.size, n), i_t, j, p[i_t], p_t[i_t]))
+    which_c, which_f, i_t, j, pt, ptt = (np.concatenate([q[c] for q in parts]) for c in range(6))
 
     def func(
-        x: FloatArray, px: FloatArray, py: FloatArray, ax: FloatArray, ay: FloatArray
+        x: FloatArray,
+        px: FloatArray,
+        py: FloatArray,
+        ax: FloatArray,
+        ay: FloatArray,
+        ci: FloatArray,
     ) -> FloatArray:
         shape = x.shape
-        fr = curve.frame(x.ravel())
+        xs = x.ravel()
+        fr = _frames(curves, xs, np.broadcast_to(ci, shape).ravel())
         pp = np.stack([np.broadcast_to(px, shape).ravel(), np.broadcast_to(py, shape).ravel()], -1)
         aa = np.stack([np.broadcast_to(ax, shape).ravel(), np.broadcast_to(ay, shape).ravel()], -1)
         return meshing_function(fr, k, pp, aa, outer=False).reshape(shape)
@@ -170,40 +212,62 @@ def solve_envelopes(
     res = elementwise.find_root(
         func,
         (grid[j], grid[j + 1]),
-        args=(pt[:, 0], pt[:, 1], ptt[:, 0], ptt[:, 1]),
+        args=(pt[:, 0], pt[:, 1], ptt[:, 0], ptt[:, 1], which_c.astype(float)),
         tolerances={"xatol": tolerances.meshing_root_xtol, "xrtol": 4 * np.finfo(float).eps},
     )
     roots_all = np.asarray(res.x, dtype=float)
     ok_all = np.asarray(res.success, dtype=bool)
     f_all = np.abs(np.asarray(res.f_x, dtype=float))
-    nit = int(np.max(res.nit))
-    x_all = tooth_to_cs_pairwise(curve.frame(roots_all), -k * roots_all, pt)
-    out = []
-    for n, flank in enumerate(flanks):
-        sel = which == n
-        roots, ok, x, it = roots_all[sel], ok_all[sel], x_all[sel], i_t[sel]
-        r = np.hypot(x[:, 0], x[:, 1])
-        zeta = np.arctan2(x[:, 0], x[:, 1]) * flank.side
-        rb = binding_base_radius
-        tt = np.sqrt(np.maximum((r / rb) ** 2 - 1.0, 0.0))
-        score = np.where(ok & (r > rb), zeta + (tt - np.arctan(tt)), -np.inf)
-        # pick, per flank parameter, the root with the highest score (the binding one)
-        order = np.lexsort((-score, it))
-        first = np.ones(order.size, dtype=bool)
-        first[1:] = it[order][1:] != it[order][:-1]
-        pick = order[first]
-        pick = pick[np.isfinite(score[pick])]
-        good = bool(np.all(ok[pick]))
-        out.append(
-            EnvelopeResult(
-                t=t[it[pick]],
-                phi=roots[pick],
-                points=x[pick],
-                residual=float(f_all[sel][pick].max(initial=0.0)),
-                iterations=nit,
-                all_roots=np.stack([t[it], roots], axis=-1),
-                success=good,
-                message="converged" if good else "root finder did not converge everywhere",
+    nit_all = np.asarray(res.nit)
+    frame_all = _frames(curves, roots_all, which_c)
+    x_all = tooth_to_cs_pairwise(frame_all, -k * roots_all, pt)
+    out: list[list[EnvelopeResult]] = []
+    for i in range(len(curves)):
+        on_curve = which_c == i
+        nit = int(np.max(nit_all[on_curve]))
+        out.append([])
+        for n, flank in enumerate(flanks):
+            sel = on_curve & (which_f == n)
+            roots, ok, x, it = roots_all[sel], ok_all[sel], x_all[sel], i_t[sel]
+            r = np.hypot(x[:, 0], x[:, 1])
+            zeta = np.arctan2(x[:, 0], x[:, 1]) * flank.side
+            rb = binding_base_radius
+            tt = np.sqrt(np.maximum((r / rb) ** 2 - 1.0, 0.0))
+            score = np.where(ok & (r > rb), zeta + (tt - np.arctan(tt)), -np.inf)
+            # pick, per flank parameter, the root with the highest score (the binding one)
+            order = np.lexsort((-score, it))
+            first = np.ones(order.size, dtype=bool)
+            first[1:] = it[order][1:] != it[order][:-1]
+            pick = order[first]
+            pick = pick[np.isfinite(score[pick])]
+            good = bool(np.all(ok[pick]))
+            out[i].append(
+                EnvelopeResult(
+                    t=t[it[pick]],
+                    phi=roots[pick],
+                    points=x[pick],
+                    residual=float(f_all[sel][pick].max(initial=0.0)),
+                    iterations=nit,
+                    all_roots=np.stack([t[it], roots], axis=-1),
+                    success=good,
+                    message="converged" if good else "root finder did not converge everywhere",
+                )
             )
-        )
     return out
+
+
+def _frames(curves: Sequence[NeutralCurve], x: FloatArray, ci: FloatArray) -> CurveFrame:
+    """The frames of ``curves[ci[e]]`` at ``x[e]``, element by element (1-D arrays)."""
+    if len(curves) == 1:
+        return curves[0].frame(x)
+    point = np.empty((x.size, 2))
+    d_point = np.empty((x.size, 2))
+    nu = np.empty(x.size)
+    dnu = np.empty(x.size)
+    for i, curve in enumerate(curves):
+        sel = np.nonzero(ci == i)[0]
+        if sel.size:
+            fr = curve.frame(x[sel])
+            point[sel], d_point[sel] = fr.point, fr.d_point
+            nu[sel], dnu[sel] = fr.normal_angle, fr.d_normal_angle
+    return CurveFrame(point, d_point, nu, dnu)

@@ -20,7 +20,7 @@ from ..kinematics.neutral_curve import NeutralCurve
 from ..params import DesignParams
 from ..tolerances import Tolerances
 from .cs_profile import conjugate_section, involute_cs_profile
-from .envelope import EnvelopeResult, solve_envelopes
+from .envelope import EnvelopeResult, solve_envelopes, solve_section_envelopes
 
 __all__ = [
     "FlankSampling",
@@ -29,6 +29,7 @@ __all__ = [
     "attach_involute_profiles",
     "kinematics_spread",
     "both_envelopes",
+    "section_envelopes",
 ]
 
 
@@ -83,6 +84,29 @@ def both_envelopes(
     return dict(zip((1, -1), envs, strict=True))
 
 
+def section_envelopes(
+    curves: list[NeutralCurve],
+    sampling: FlankSampling,
+    geom: GearGeometry,
+    tolerances: Tolerances,
+    labels: list[str],
+) -> list[dict[int, EnvelopeResult]]:
+    """:func:`both_envelopes` of every section's curve in one root-finder call (the same roots
+    bit for bit); a section without conjugate contact is named by its label."""
+    envs = solve_section_envelopes(
+        curves,
+        [sampling.active[1], sampling.active[-1]],
+        sampling.t_active,
+        geom.z1,
+        geom.z2,
+        binding_base_radius=geom.rb2,
+        waves=geom.wave_count,
+        tolerances=tolerances,
+        labels=labels,
+    )
+    return [dict(zip((1, -1), e, strict=True)) for e in envs]
+
+
 def section_conjugate(
     params: DesignParams,
     curve: NeutralCurve,
@@ -90,8 +114,10 @@ def section_conjugate(
     phi: FloatArray,
     tolerances: Tolerances,
     label: str,
+    env: dict[int, EnvelopeResult] | None = None,
 ) -> dict[str, Any]:
-    """Envelope and CS flank of one section.
+    """Envelope and CS flank of one section (``env``: its envelopes, when solved already, see
+    :func:`section_envelopes`).
 
     Returns a dict with ``env`` ({side: EnvelopeResult}), ``fit`` ({side: FlankFit}), ``e2``
     (space width, mm), ``x2`` and, for a conjugate CS, ``profile``; an involute CS gets its
@@ -99,10 +125,11 @@ def section_conjugate(
     ``label`` names the section in errors.
     """
     geom, an = params.gear.geometry, params.analysis
-    try:
-        env = both_envelopes(curve, sampling.active, sampling.t_active, geom, tolerances)
-    except DesignError as exc:
-        raise DesignError(f"{label}: {exc}") from None
+    if env is None:
+        try:
+            env = both_envelopes(curve, sampling.active, sampling.t_active, geom, tolerances)
+        except DesignError as exc:
+            raise DesignError(f"{label}: {exc}") from None
     if not geom.is_involute:
         return conjugate_section(params, curve, sampling.full, env, phi)
     fits: dict[int, FlankFit] = {
