@@ -18,6 +18,7 @@ from strainwave.conventions import FloatArray
 from strainwave.errors import GeometryError
 from strainwave.kinematics.motion import tooth_to_cs, wg_angle
 from strainwave.kinematics.neutral_curve import NeutralCurve
+from strainwave.tolerances import DEFAULT_TOLERANCES as _TOL
 
 # --- the swept CS flank (conjugate/swept.py): every candidate flank placed whole -------------
 
@@ -327,3 +328,34 @@ def test_section_envelopes_name_the_section_without_contact():
     rigid = RigidCircle(good.neutral_radius, 0.0)  # an undeformed FS never meets the CS
     with pytest.raises(DesignError, match="^second: no conjugate contact"):
         section_envelopes([good, rigid], flank_sampling(p), g, tol, ["first", "second"])
+
+
+def test_batched_fs_shift_and_kinematics_spread_equal_one_section_at_a_time():
+    """The FS-shift secants run side by side and the other-model envelopes of all sections in
+    one call give each section what it gets alone (x1, iterations, theta2; spread), bit for bit."""
+    from strainwave.conjugate.compensation import (
+        flexspline_shift_section,
+        flexspline_shift_sections,
+    )
+    from strainwave.conjugate.section import flank_sampling, kinematics_spread, kinematics_spreads
+
+    r = design(load_preset("seed-L80"), extras=False)
+    p = r.params
+    samp = flank_sampling(p)
+    curves = r.curves[::4]  # sections 1, 5, 9
+    names = [f"section {k}" for k in (1, 5, 9)]
+    many = flexspline_shift_sections(p, curves, r.planar.profile, _TOL, names)
+    for c, name, got in zip(curves, names, many, strict=True):
+        alone = flexspline_shift_section(p, c, r.planar.profile, _TOL, name)
+        assert (got["x1"], got["iterations"]) == (alone["x1"], alone["iterations"])
+        assert got["fit"][1].theta2 == alone["fit"][1].theta2
+    assert [d["iterations"] > 0 for d in many] == [True, False, True]  # S5 is the reference
+    secs = r.sections[::4]
+    w0s, pos, profs = (
+        [s.w0 for s in secs],
+        [s.axial_position for s in secs],
+        [s.profile for s in secs],
+    )
+    spreads = kinematics_spreads(p, w0s, pos, samp, profs, _TOL)
+    for k, s in enumerate(secs):
+        assert spreads[k] == kinematics_spread(p, s.w0, s.axial_position, samp, s.profile, _TOL)

@@ -27,12 +27,12 @@ from .analysis.meshing import (
 )
 from .analysis.section import SectionMeshing, analyse_section, meshing_zones, radial_clearance
 from .analysis.variants import chosen_sections, compensation_variants
-from .conjugate.compensation import flexspline_shift_section
+from .conjugate.compensation import flexspline_shift_sections
 from .conjugate.s_tooth_ideal import rack_ideal_report
 from .conjugate.section import (
     attach_involute_profiles,
     flank_sampling,
-    kinematics_spread,
+    kinematics_spreads,
     section_conjugate,
     section_envelopes,
 )
@@ -111,12 +111,16 @@ def design(
     shift = None
     needs_shift = extras or params.cup.compensation is Compensation.FLEXSPLINE_SHIFT
     if geom.is_involute and needs_shift:
-        shift = [
-            flexspline_shift_section(
-                params, c, planar.profile, tolerances, f"section {k + 1}", partial[k]
-            )
-            for k, c in enumerate(curves)
-        ]
+        names = [f"section {k + 1}" for k in range(n)]
+        shift = flexspline_shift_sections(
+            params, curves, planar.profile, tolerances, names, partial
+        )
+    profiles = [data["profile"] for data in partial]
+    spreads = (
+        kinematics_spreads(params, list(w0s), list(positions), sampling, profiles, tolerances)
+        if extras
+        else [{}] * n
+    )
 
     # 2. per section: backlash maps against the spatial and the planar CS, and the checks
     offsets = pitch_offsets(geom.z1, step)
@@ -153,11 +157,7 @@ def design(
                 planar_flanks=m.planar_flanks,
                 radial_clearance=rc,
                 engaged_pairs=pairs_stats(m.pairs_spatial),
-                kinematics_spread=kinematics_spread(
-                    params, w0s[k], positions[k], sampling, prof, tolerances
-                )
-                if extras
-                else {},
+                kinematics_spread=spreads[k],
             )
         )
     require_blank_outside_roots(

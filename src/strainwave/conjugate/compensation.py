@@ -11,6 +11,7 @@ converges in a few envelope solves (tolerance 1e-9 rad of theta2, 5e-5 um of fla
 from __future__ import annotations
 
 import math
+from collections.abc import Generator, Sequence
 from dataclasses import replace
 from typing import Any
 
@@ -23,9 +24,14 @@ from ..geometry.involute import inv
 from ..kinematics.neutral_curve import NeutralCurve
 from ..params import DesignParams
 from ..tolerances import Tolerances
-from .section import both_envelopes
+from .envelope import solve_section_envelopes
 
-__all__ = ["shifted_geometry", "flexspline_shift_section", "THETA2_XTOL"]
+__all__ = [
+    "shifted_geometry",
+    "flexspline_shift_section",
+    "flexspline_shift_sections",
+    "THETA2_XTOL",
+]
 
 #: rad: the secant stops when the fitted theta2 is this close to the planar CS's
 #: (rb2 x 1e-9 rad = 5e-5 um of flank position at rb2 = 47 mm).
@@ -68,49 +74,107 @@ def flexspline_shift_section(
     ConvergenceError
         If the secant does not reach :data:`THETA2_XTOL` in 12 steps.
     """
+    return flexspline_shift_sections(params, [curve], planar, tolerances, [label], [own])[0]
+
+
+def flexspline_shift_sections(
+    params: DesignParams,
+    curves: list[NeutralCurve],
+    planar: CSProfile,
+    tolerances: Tolerances,
+    labels: list[str],
+    owns: Sequence[dict[str, Any] | None] | None = None,
+) -> list[dict[str, Any]]:
+    """:func:`flexspline_shift_section` of every section, the secants run side by side: each
+    round solves the envelopes of every section still iterating in one root-finder call
+    (:func:`~strainwave.conjugate.envelope.solve_section_envelopes`).  Each section takes the
+    same secant steps as alone, so the result is the same bit for bit."""
     geom, an = params.gear.geometry, params.analysis
     target = planar.theta2(1)
 
-    def solve(x1: float) -> tuple[float, dict[str, Any]]:
-        g = shifted_geometry(geom, x1)
-        if _tip_half_angle(g) <= 0:
-            raise parameter_error(
-                "cup",
-                "compensation",
-                f"{label}: flexspline_shift needs x1 = {x1:.4f}, which makes the FS tooth pointed "
-                "at its tip circle; compensate on the circular spline or reduce the coning",
-            )
-        active = fs_flanks(g, g.form_radius)
-        t = active[1].samples(an.flank_samples)
-        env = both_envelopes(curve, active, t, g, tolerances)
-        fit = {
-            side: fit_involute_flank(
-                e.radius, e.angle * side, g.pressure_angle, g.rb2, an.fit_method
-            )
-            for side, e in env.items()
-        }
-        data = {"x1": x1, "geometry": g, "env": env, "fit": fit}
-        return fit[1].theta2 - target, data
+    def solve(items: list[tuple[int, float]]) -> list[tuple[float, dict[str, Any]]]:
+        gs, flanks, ts = [], [], []
+        for k, x1 in items:
+            g = shifted_geometry(geom, x1)
+            if _tip_half_angle(g) <= 0:
+                raise parameter_error(
+                    "cup",
+                    "compensation",
+                    f"{labels[k]}: flexspline_shift needs x1 = {x1:.4f}, which makes the FS "
+                    "tooth pointed at its tip circle; compensate on the circular spline or "
+                    "reduce the coning",
+                )
+            active = fs_flanks(g, g.form_radius)
+            gs.append(g)
+            flanks.append([active[1], active[-1]])
+            ts.append(active[1].samples(an.flank_samples))
+        envs = solve_section_envelopes(
+            [curves[k] for k, _ in items],
+            flanks,
+            ts,
+            geom.z1,
+            geom.z2,
+            binding_base_radius=geom.rb2,  # the CS's: a profile shift leaves it alone
+            waves=geom.wave_count,
+            tolerances=tolerances,
+            labels=[labels[k] for k, _ in items],
+        )
+        out = []
+        for (_, x1), g, pair in zip(items, gs, envs, strict=True):
+            env = dict(zip((1, -1), pair, strict=True))
+            fit = {
+                side: fit_involute_flank(
+                    e.radius, e.angle * side, g.pressure_angle, g.rb2, an.fit_method
+                )
+                for side, e in env.items()
+            }
+            out.append((fit[1].theta2 - target, {"x1": x1, "geometry": g, "env": env, "fit": fit}))
+        return out
 
+    owns = list(owns) if owns else [None] * len(curves)
+    secants = [_secant(geom, target, own, labels[k]) for k, own in enumerate(owns)]
+    results: list[dict[str, Any] | None] = [None] * len(curves)
+    pending: dict[int, float] = {}
+    for k, sec in enumerate(secants):
+        try:
+            pending[k] = next(sec)
+        except StopIteration as done:
+            results[k] = done.value
+    while pending:
+        items = list(pending.items())
+        pending = {}
+        for (k, _), answer in zip(items, solve(items), strict=True):
+            try:
+                pending[k] = secants[k].send(answer)
+            except StopIteration as done:
+                results[k] = done.value
+    return [r for r in results if r is not None]
+
+
+def _secant(
+    geom: GearGeometry, target: float, own: dict[str, Any] | None, label: str
+) -> Generator[float, tuple[float, dict[str, Any]], dict[str, Any]]:
+    """One section's secant on x1: yields the x1 to solve at, receives ``(theta2 - target,
+    data)`` there, returns the converged section (see :func:`flexspline_shift_section`)."""
     x_a = geom.x1
     if own is not None:  # the section's own envelope and fit at the design's x1
         f_a = own["fit"][1].theta2 - target
         data = {"x1": x_a, "geometry": geom, "env": own["env"], "fit": own["fit"]}
     else:
-        f_a, data = solve(x_a)
+        f_a, data = yield x_a
     if abs(f_a) <= THETA2_XTOL:
         return _finish(data, 0)
     # first step from the rigid-pair slope: a tooth thicker by ds1 needs a CS space wider by
     # ds1 on the pitch circle, d theta2 / d x1 = m tan(a0) / r2
     x_b = x_a - f_a / (geom.module * math.tan(geom.pressure_angle) / geom.r2)
-    f_b, data = solve(x_b)
+    f_b, data = yield x_b
     for k in range(1, 13):
         if abs(f_b) <= THETA2_XTOL:
             return _finish(data, k)
         if f_b == f_a:
             break
         x_a, f_a, x_b = x_b, f_b, x_b - f_b * (x_b - x_a) / (f_b - f_a)
-        f_b, data = solve(x_b)
+        f_b, data = yield x_b
     raise ConvergenceError(
         f"{label}: the flexspline shift did not converge (theta2 off by {f_b:.3e} rad at "
         f"x1 = {x_b:.6f})"

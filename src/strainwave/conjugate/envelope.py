@@ -142,8 +142,8 @@ def solve_envelopes(
     """:func:`solve_envelope` for several flanks at once (one vectorised root-finder call)."""
     return solve_section_envelopes(
         [curve],
-        flanks,
-        t,
+        [flanks],
+        [t],
         z1,
         z2,
         binding_base_radius=binding_base_radius,
@@ -154,8 +154,8 @@ def solve_envelopes(
 
 def solve_section_envelopes(
     curves: Sequence[NeutralCurve],
-    flanks: Sequence[Flank],
-    t: FloatArray,
+    flanks: Sequence[Sequence[Flank]],
+    t: Sequence[FloatArray],
     z1: int,
     z2: int,
     *,
@@ -164,24 +164,25 @@ def solve_section_envelopes(
     tolerances: Tolerances = DEFAULT_TOLERANCES,
     labels: Sequence[str] | None = None,
 ) -> list[list[EnvelopeResult]]:
-    """:func:`solve_envelopes` for the same flanks on several neutral curves (the sections of a
-    design) in one root-finder call: ``out[i][n]`` is flank ``n`` on ``curves[i]``.
+    """:func:`solve_envelopes` on several neutral curves (the sections of a design) in one
+    root-finder call: ``out[i][n]`` is flank ``flanks[i][n]`` sampled at ``t[i]`` on
+    ``curves[i]`` (the flanks can differ per curve, e.g. FS teeth of different profile shifts).
 
     Each root is refined on its own (the bracketing method's iterations and termination are
     per element), so the result is bit for bit that of one call per curve; the iteration count
     reported is, as there, the largest over the curve's roots.  ``labels[i]`` prefixes the
     error of a curve without conjugate contact.
     """
-    t = np.asarray(t, dtype=float)
+    ts = [np.asarray(x, dtype=float) for x in t]
     k = z1 / z2
     half = math.pi / waves
     n_grid = max(int(math.ceil(2 * half / tolerances.bracket_step)), 8)
     grid = np.linspace(-half, half, n_grid + 1)
-    pts = [(flank.points(t), flank.tangents(t)) for flank in flanks]
     parts = []
     for i, curve in enumerate(curves):
         frame = curve.frame(grid)
-        for n, (p, p_t) in enumerate(pts):
+        for n, flank in enumerate(flanks[i]):
+            p, p_t = flank.points(ts[i]), flank.tangents(ts[i])
             sign = np.sign(meshing_function(frame, k, p, p_t))  # (m, n)
             i_t, j = np.nonzero(sign[:, :-1] * sign[:, 1:] < 0)
             if i_t.size == 0:
@@ -226,7 +227,8 @@ def solve_section_envelopes(
         on_curve = which_c == i
         nit = int(np.max(nit_all[on_curve]))
         out.append([])
-        for n, flank in enumerate(flanks):
+        t_i = ts[i]
+        for n, flank in enumerate(flanks[i]):
             sel = on_curve & (which_f == n)
             roots, ok, x, it = roots_all[sel], ok_all[sel], x_all[sel], i_t[sel]
             r = np.hypot(x[:, 0], x[:, 1])
@@ -243,12 +245,12 @@ def solve_section_envelopes(
             good = bool(np.all(ok[pick]))
             out[i].append(
                 EnvelopeResult(
-                    t=t[it[pick]],
+                    t=t_i[it[pick]],
                     phi=roots[pick],
                     points=x[pick],
                     residual=float(f_all[sel][pick].max(initial=0.0)),
                     iterations=nit,
-                    all_roots=np.stack([t[it], roots], axis=-1),
+                    all_roots=np.stack([t_i[it], roots], axis=-1),
                     success=good,
                     message="converged" if good else "root finder did not converge everywhere",
                 )

@@ -30,6 +30,7 @@ __all__ = [
     "kinematics_spread",
     "both_envelopes",
     "section_envelopes",
+    "kinematics_spreads",
 ]
 
 
@@ -95,8 +96,8 @@ def section_envelopes(
     bit for bit); a section without conjugate contact is named by its label."""
     envs = solve_section_envelopes(
         curves,
-        [sampling.active[1], sampling.active[-1]],
-        sampling.t_active,
+        [[sampling.active[1], sampling.active[-1]]] * len(curves),
+        [sampling.t_active] * len(curves),
         geom.z1,
         geom.z2,
         binding_base_radius=geom.rb2,
@@ -176,6 +177,19 @@ def kinematics_spread(
     Returns ``{"model", "theta2_other": {side: rad} (involute only), "shift": {side: mm},
     "min_gap": {side: mm}, "spread": mm}`` with ``spread = max |shift|``.
     """
+    return kinematics_spreads(params, [w0], [position], sampling, [profile], tolerances)[0]
+
+
+def kinematics_spreads(
+    params: DesignParams,
+    w0s: list[float],
+    positions: list[float],
+    sampling: FlankSampling,
+    profiles: list[Any],
+    tolerances: Tolerances,
+) -> list[dict[str, Any]]:
+    """:func:`kinematics_spread` of every section, the other model's envelopes of all sections
+    solved in one root-finder call (the same numbers bit for bit)."""
     from dataclasses import replace
 
     from ..enums import Kinematics
@@ -184,9 +198,20 @@ def kinematics_spread(
     geom, an = params.gear.geometry, params.analysis
     other = Kinematics.EXACT if an.kinematics is Kinematics.FIRST_ORDER else Kinematics.FIRST_ORDER
     p2 = replace(params, analysis=replace(an, kinematics=other))
-    curve = section_curve(p2, w0, tolerances, position)
-    env = both_envelopes(curve, sampling.active, sampling.t_active, geom, tolerances)
-    out: dict[str, Any] = {"model": other.value, "theta2_other": {}, "shift": {}, "min_gap": {}}
+    curves = [section_curve(p2, w0, tolerances, x) for w0, x in zip(w0s, positions, strict=True)]
+    labels = [f"section at z = {x:.3f} mm, {other.value} kinematics" for x in positions]
+    envs = section_envelopes(curves, sampling, geom, tolerances, labels)
+    return [
+        _spread(params, other.value, env, profile)
+        for env, profile in zip(envs, profiles, strict=True)
+    ]
+
+
+def _spread(
+    params: DesignParams, model: str, env: dict[int, EnvelopeResult], profile: Any
+) -> dict[str, Any]:
+    geom, an = params.gear.geometry, params.analysis
+    out: dict[str, Any] = {"model": model, "theta2_other": {}, "shift": {}, "min_gap": {}}
     for side, e in env.items():
         band = (e.radius >= profile.tip_radius) & (e.radius <= profile.root_radius)
         r, a = e.radius[band], e.angle[band] * side
