@@ -219,6 +219,22 @@ class SweptFlank:
         return out
 
 
+class _LastEvaluation:
+    """The derivative column of a profile's last :meth:`ConjugateProfile.half_angle` call, for a
+    :meth:`ConjugateProfile.normal_factor` call on the same radius array (see there).
+
+    Holds ``(radius, side, derivative)`` as one tuple (replaced and read in one step, so that
+    two threads sharing a profile at worst miss the entry); pickles as an empty entry."""
+
+    __slots__ = ("entry",)
+
+    def __init__(self) -> None:
+        self.entry: tuple[FloatArray, int, FloatArray] | None = None
+
+    def __reduce__(self) -> tuple[type[_LastEvaluation], tuple[()]]:
+        return (_LastEvaluation, ())
+
+
 @dataclass(frozen=True)
 class ConjugateProfile:
     """A CS tooth space whose flanks are smooth curves ``eta_side(R)`` (PCHIP through samples).
@@ -249,9 +265,36 @@ class ConjugateProfile:
         left = PchipInterpolator(self.radii, self.eta_left, extrapolate=True)
         return right, left, right.derivative(), left.derivative()
 
+    @cached_property
+    def _joint(self) -> tuple[PPoly, PPoly]:
+        """Per flank (right, left) one piecewise cubic with two columns, ``eta`` and ``eta'``:
+        the PCHIP coefficients and, below a zero cubic term, those of its derivative, on the
+        same breakpoints.  One evaluation finds each radius's interval once for both; scipy
+        evaluates each column exactly as the single-column polynomial (the same sum of terms;
+        the zero term adds +-0), so the columns equal :meth:`_spline` and :meth:`_derivative`
+        bit for bit (tests/test_speed_dcta.py)."""
+        out = []
+        for side in (1, -1):
+            sp, d = self._spline(side), self._derivative(side)
+            c = np.zeros((4, sp.c.shape[1], 2))
+            c[:, :, 0] = sp.c
+            c[1:, :, 1] = d.c
+            out.append(PPoly.construct_fast(c, sp.x, extrapolate=True))
+        return out[0], out[1]
+
+    @cached_property
+    def _last(self) -> _LastEvaluation:
+        return _LastEvaluation()
+
     def half_angle(self, radius: FloatArray, side: int) -> FloatArray:
-        """eta(R) of the flank on ``side`` (rad)."""
-        return np.asarray(self._spline(side)(np.asarray(radius, dtype=float)))
+        """eta(R) of the flank on ``side`` (rad).
+
+        The flank's derivative at the same radii comes out of the same evaluation; it is kept
+        for a following :meth:`normal_factor` call on the same array (see there)."""
+        r = np.asarray(radius, dtype=float)
+        both = np.asarray(self._joint[0 if side > 0 else 1](r))
+        self._last.entry = (r, side, both[..., 1])
+        return both[..., 0]
 
     @property
     def reference_radius(self) -> float:
@@ -284,7 +327,20 @@ class ConjugateProfile:
         return self.theta2(-1)
 
     def normal_factor(self, radius: FloatArray, side: int) -> FloatArray:
-        """Normal distance per unit angle at R: ``R / sqrt(1 + (R eta'(R))^2)`` (mm/rad)."""
+        """Normal distance per unit angle at R: ``R / sqrt(1 + (R eta'(R))^2)`` (mm/rad).
+
+        When ``radius`` is the very array object (float64) of the last :meth:`half_angle` call
+        on this profile, for the same ``side``, ``eta'`` is the derivative that call evaluated
+        (the backlash kernel asks for both on each block of radii); the entry is used once.  An
+        array changed in place between the two calls would get the derivative of its old
+        values: pass a new array (as the backlash kernel does), or call :meth:`normal_factor`
+        first.
+        """
         r = np.asarray(radius, dtype=float)
-        d = np.asarray(self._derivative(side)(r))
+        last, entry = self._last, self._last.entry
+        if entry is not None and entry[0] is r and entry[1] == side:
+            d = entry[2]
+            last.entry = None
+        else:
+            d = np.asarray(self._derivative(side)(r))
         return r / np.sqrt(1.0 + (r * d) ** 2)
