@@ -1,5 +1,10 @@
-"""Benchmark: the full seed-L80 design (9 sections: envelope, fit, backlash maps of both flanks
+"""Benchmark: the seed-L80 design (9 sections: envelope, fit, backlash maps of both flanks
 at 0.05 deg over a half-wave, planar comparison) and the whole CLI run.
+
+Two design figures: the design issue 11 set its target for (``design(p, extras=False)``: the
+sections, both flanks, the planar comparison) and the full default ``design(p)``, which adds
+what later issues brought (the FS-shift compensation variant with its own backlash maps, and
+the kinematics spread: every section's envelope again under the other kinematics model).
 
 Prints the median of several runs and, beside it, a straightforward dense-sampling reference
 computed in the same run: theta2 of every section from the boundary swept by the FS tooth over
@@ -24,8 +29,8 @@ from strainwave.design import section_curve
 from strainwave.fitting import fit_involute_flank
 from strainwave.verify import swept_boundary
 
-TARGET_DESIGN_S = 0.5
-TARGET_CLI_S = 2.5
+TARGET_DESIGN_S = 0.15  # issue 11: <= 0.15 s, aim 0.1 s (0.29-0.32 s at its start)
+TARGET_CLI_S = 0.7  # issue 11: design --no-bundle as a process (0.87-1.17 s at its start)
 
 
 def median_time(fn, runs: int) -> tuple[float, object]:
@@ -55,7 +60,8 @@ def dense_reference(params, result, positions: int = 20000) -> list[float]:
 def main() -> int:
     p = load_preset("seed-L80")
     design(p)  # warm-up (imports, caches)
-    t_design, r = median_time(lambda: design(p), 7)
+    t_design, _ = median_time(lambda: design(p, extras=False), 9)
+    t_full, r = median_time(lambda: design(p), 7)
     t_ref, ref = median_time(lambda: dense_reference(p, r), 3)
     with tempfile.TemporaryDirectory() as tmp:
         cmd = [
@@ -71,13 +77,17 @@ def main() -> int:
         ]
         t_cli, _ = median_time(lambda: subprocess.run(cmd, check=True, capture_output=True), 5)
     diff = max(abs(math.degrees(a - s.theta2)) for a, s in zip(ref, r.sections, strict=True))
-    print("seed-L80 full design (9 sections, both flanks, 0.05 deg, planar comparison)")
+    print("seed-L80 design (9 sections, both flanks, 0.05 deg, planar comparison)")
     print(
-        f"  strainwave design():        median {t_design:7.3f} s  (target <= {TARGET_DESIGN_S} s)"
+        f"  design(extras=False):       median {t_design:7.3f} s  (target <= {TARGET_DESIGN_S} s)"
+    )
+    print(
+        f"  design() with its extras:   median {t_full:7.3f} s  (+ FS-shift variant, kinematics"
+        " spread)"
     )
     print(
         f"  dense-sampling reference:   median {t_ref:7.3f} s  (theta2 only, 20,000 positions;"
-        f" ratio {t_ref / t_design:5.1f}x)"
+        f" ratio {t_ref / t_design:5.1f}x the core design)"
     )
     print(
         f"  reference vs design theta2: max |diff| {diff:.2e} deg "

@@ -408,3 +408,20 @@ def test_built_in_specs_and_studies_parse():
         s = load_study(None, name)
         assert s.base_label == name.removesuffix("-relief")
         assert s.constraints["interference"] is False
+
+
+def test_variant_fields_are_computed_only_when_collected():
+    """A row skips the FS-shift variant unless a ``variants.*`` field is collected; the
+    other columns are the same either way (the variant is computed beside the design)."""
+    from strainwave.io.canonical import params_to_dict
+    from strainwave.io.config import load_preset
+    from strainwave.sweep.worker import DEFAULT_FIELDS, evaluate
+
+    d = params_to_dict(load_preset("seed-L50"))
+    plain = evaluate(d, DEFAULT_FIELDS)
+    field = "variants.flexspline_shift.meshing_zone_deg"
+    full = evaluate(d, (*DEFAULT_FIELDS, field))
+    want = result_to_dict(design(load_preset("seed-L50")))
+    assert full[field] == want["variants"]["flexspline_shift"]["meshing_zone_deg"] > 0
+    assert field not in plain
+    assert {k: full[k] for k in plain} == plain

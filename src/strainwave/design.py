@@ -69,12 +69,15 @@ def design(
     tolerances: Tolerances = DEFAULT_TOLERANCES,
     memory_limit_gb: float | None = None,
     extras: bool = True,
+    variants: bool | None = None,
 ) -> DesignResult:
     """Compute the spatial CS design of ``params``.
 
     ``extras=False`` (the web app's quick views) skips the kinematics spread of each section
     (``SectionResult.kinematics_spread`` stays empty) and the FS-shift compensation variant
     unless it is the chosen compensation; everything else is the same, bit for bit.
+    ``variants`` (default: ``extras``) asks for the FS-shift variant on its own (a sweep that
+    collects no ``variants.*`` field keeps the spread and its check but skips the variant).
 
     Raises
     ------
@@ -109,7 +112,8 @@ def design(
     planar = PlanarResult(ref + 1, partial[ref]["profile"], partial[ref]["e2"], partial[ref]["x2"])
     # the FS-side compensation: the FS profile shift per section that meets the planar CS
     shift = None
-    needs_shift = extras or params.cup.compensation is Compensation.FLEXSPLINE_SHIFT
+    want_variant = extras if variants is None else variants
+    needs_shift = want_variant or params.cup.compensation is Compensation.FLEXSPLINE_SHIFT
     if geom.is_involute and needs_shift:
         names = [f"section {k + 1}" for k in range(n)]
         shift = flexspline_shift_sections(
