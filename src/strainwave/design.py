@@ -170,7 +170,7 @@ def design(
 
     # 3. the three compensations side by side; the chosen one is the result
     sm = shift_meshing if shift is not None else None
-    variants = compensation_variants(sections, meshing, shift, sm, planar, geom.x1, step)
+    by_name = compensation_variants(sections, meshing, shift, sm, planar, geom.x1, step)
     choice = params.cup.compensation
     sections, meshing = chosen_sections(choice, sections, meshing, shift, sm, planar)
     if choice is not Compensation.CIRCULAR_SPLINE:  # the planar CS's radii
@@ -193,7 +193,7 @@ def design(
         engaged_pairs_spatial=pairs_stats(np.max([m.pairs_spatial for m in meshing], axis=0)),
         engaged_pairs_planar=pairs_stats(np.max([m.pairs_planar for m in meshing], axis=0)),
         curves=curves,
-        variants=variants,
+        variants=by_name,
         s_tooth=rack_ideal_report(geom, [s.profile for s in sections]),
     )
     check_invariants(result)  # DesignError naming the section and the quantity
