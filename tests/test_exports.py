@@ -144,3 +144,29 @@ def test_chord_error_is_measured_within_the_stated_bound(dcta, seed80):
     for r in (dcta, seed80):
         for s in r.sections:
             assert dxf.flank_chord_error(s.profile) <= dxf.CHORD_ERROR_BOUND
+
+
+def test_dxf_bytes_do_not_depend_on_the_python_hash_seed(tmp_path):
+    """The section and ring DXF files of two fresh processes with different hash seeds are the
+    same bytes (ezdxf keeps tables in dicts; nothing of ours iterates a set)."""
+    import os
+    import subprocess
+    import sys
+
+    script = (
+        "import sys; from pathlib import Path\n"
+        "from strainwave import design, load_preset\n"
+        "from strainwave.io.dxf import write_ring_dxf, write_section_dxf\n"
+        "r = design(load_preset('seed-L50'), extras=False)\n"
+        "s = r.sections[-1]\n"
+        "write_section_dxf(s, Path(sys.argv[1] + '_s.dxf'), tooth_count=r.geometry.z2)\n"
+        "write_ring_dxf(s.profile, r.geometry.z2, Path(sys.argv[1] + '_ring.dxf'))\n"
+    )
+    for seed in ("1", "2"):
+        env = {**os.environ, "PYTHONHASHSEED": seed}
+        subprocess.run(
+            [sys.executable, "-c", script, str(tmp_path / seed)], env=env, check=True, timeout=120
+        )
+    for kind in ("_s.dxf", "_ring.dxf"):
+        a, b = ((tmp_path / f"{s}{kind}").read_bytes() for s in ("1", "2"))
+        assert len(a) > 1000 and a == b, kind
