@@ -198,9 +198,10 @@ def backlash_curves(
         r2 = u * u + v * v
         lo, hi = 0, m  # the columns of the block's CS band, one more each side
         monotone = bool(np.all(r2[:, 1:] > r2[:, :-1]))  # every row (the general rule)
-        if monotone:
-            lo = max(int(np.count_nonzero(r2 < tip * tip, axis=1).min()) - 1, 0)
-            hi = min(int(np.count_nonzero(r2 <= root * root, axis=1).max()) + 1, m)
+        if monotone:  # each row's samples below a circle are a prefix: count columns
+            reach = (r2 >= tip * tip).any(axis=0)  # columns some row has beyond the tip
+            lo = max((int(np.argmax(reach)) if reach.any() else m) - 1, 0)
+            hi = min(int(np.count_nonzero((r2 <= root * root).any(axis=0))) + 1, m)
             u, v, r2 = u[:, lo:hi], v[:, lo:hi], r2[:, lo:hi]
         zeta = np.arctan2(u, v)
         zeta += offset[a:b, None]
@@ -253,12 +254,14 @@ def _window_min(
         best = _refined_min(np.where(inside, delta, np.inf), t)
         # add the exact crossings of the tip and root circles (linear interpolation)
         for bound in (prof.tip_radius, prof.root_radius):
-            below = r2 < bound * bound
             if monotone:  # one crossing per row at most, after the row's last sample below
-                n_below = np.count_nonzero(below, axis=1)
+                above = r2 >= bound * bound
+                n_below = np.argmax(above, axis=1)
+                n_below[~above[:, -1]] = r2.shape[1]
                 rows = np.nonzero((n_below > 0) & (n_below < r2.shape[1]))[0]
                 cols = n_below[rows] - 1
             else:
+                below = r2 < bound * bound
                 rows, cols = np.nonzero(below[:, :-1] != below[:, 1:])
             if rows.size:
                 r0, r1 = np.sqrt(r2[rows, cols]), np.sqrt(r2[rows, cols + 1])
