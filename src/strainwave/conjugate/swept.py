@@ -51,13 +51,25 @@ except ImportError:  # pragma: no cover - another numpy layout
 _BLOCK = 32768
 """Placed flank samples per block of rows (a few arrays of this size stay in cache)."""
 
+_STEPS = 3
+"""Moves of one sample from the guessed bracket before a pair is bisected (see
+:meth:`SweptFlank._at_pairs`)."""
+
+_PAD = 8
+"""Sample columns placed beyond those a block needs, each side (see :meth:`SweptFlank._block`)."""
+
 
 class SweptFlank:
     """One FS flank placed at every position ``phi`` (CS frame, space 0), for
     :meth:`boundary` at any radii.
 
-    The flank is placed whole (``flank_samples`` points, radius and angle) once per position,
-    at construction, and checked to be radially monotone.  The local refinement of
+    At construction each position's placement (tooth origin, rotation, space) is computed, the
+    radius of the flank's first and last sample at each position, and the flank is checked to
+    be radially monotone at every position (:meth:`_check_monotone`).  The placed samples
+    themselves (radius and angle) are computed when :meth:`boundary` needs them, per block of
+    positions and only over the columns of samples the asked radii lie between (about half of
+    them for the DCTA preset; a later call needing more extends the block), with the same
+    arithmetic as placing every sample: the same numbers.  The local refinement of
     :meth:`boundary` evaluates each (position, radius) pair it needs on its own: the bracketing
     flank samples are found by bisection on the sample index (about a dozen placed points per
     pair instead of ``flank_samples``) and interpolated exactly as ``np.interp`` does, so the
@@ -81,29 +93,87 @@ class SweptFlank:
         pts: FloatArray = np.asarray(flank.points(t), dtype=np.float64)  # type: ignore[attr-defined]
         self._px = np.ascontiguousarray(pts[:, 0])
         self._py = np.ascontiguousarray(pts[:, 1])
-        self.r, self.zeta = self._rows(pts)
+        self._placed = self._placement(self.phi)
+        n, m = self.phi.size, self._px.size
+        rows = np.arange(n)
+        self._r_first = np.hypot(*self._place_at(np.zeros(n, dtype=np.intp), rows))
+        self._r_last = np.hypot(*self._place_at(np.full(n, m - 1, dtype=np.intp), rows))
+        self._step = max(1, _BLOCK // max(m, 1))  # positions per block
+        # per block: (first column, the block's radii, its angles) over the columns computed
+        self._blocks: dict[int, tuple[int, FloatArray, FloatArray]] = {}
+        self._check_monotone()
 
-    def _rows(self, pts: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """(n_phi, n_samples) radius and angle of every placed flank sample (in blocks of rows
-        that stay in cache; the same numbers as the whole array at once)."""
-        bx, by, c, s, shift = self._placement(self.phi)
-        n, m = self.phi.size, pts.shape[0]
-        x, y = pts[None, :, 0], pts[None, :, 1]
-        r = np.empty((n, m))
-        zeta = np.empty((n, m))
-        step = max(1, _BLOCK // max(m, 1))
-        for a in range(0, n, step):
-            b = min(n, a + step)
+    def _place_at(self, j: np.ndarray, rows: np.ndarray) -> tuple[FloatArray, FloatArray]:
+        """CS-frame (x, y) of flank sample ``j[i]`` placed at position ``rows[i]`` (the same
+        arithmetic as a whole row: the same numbers)."""
+        bx, by, c, s, _ = self._placed
+        x, y, cc, ss = self._px[j], self._py[j], c[rows], s[rows]
+        return bx[rows] + x * cc + y * ss, by[rows] - x * ss + y * cc
+
+    def _check_monotone(self) -> None:
+        """Raise :class:`GeometryError` unless every placed flank's sample radii increase:
+        :meth:`_monotone_by_bound`, else every placed sample's radius computed and compared
+        (the exact test)."""
+        if self._monotone_by_bound():
+            return
+        bx, by, c, s, _ = self._placed
+        x, y = self._px, self._py
+        n, m = self.phi.size, x.size
+        for a in range(0, n, self._step):
+            b = min(n, a + self._step)
             cc, ss = c[a:b, None], s[a:b, None]
-            cx = bx[a:b, None] + x * cc + y * ss
-            cy = by[a:b, None] - x * ss + y * cc
-            rb = np.hypot(cx, cy, out=r[a:b])
-            if np.any(rb[:, 1:] <= rb[:, :-1]):
+            rb = np.hypot(bx[a:b, None] + x * cc + y * ss, by[a:b, None] - x * ss + y * cc)
+            if m > 1 and np.any(rb[:, 1:] <= rb[:, :-1]):
                 raise GeometryError("the FS flank is not radially monotone in the CS frame")
-            zb = np.arctan2(cx, cy, out=zeta[a:b])
-            zb -= shift[a:b, None]
-            zb *= self.side
-        return r, zeta
+
+    def _monotone_by_bound(self) -> bool:
+        """Whether a bound proves every placed flank radially monotone.
+
+        A sample ``p`` placed at a position lies at ``|p + u|`` from the CS centre, ``u`` the
+        tooth origin turned back by the tooth rotation; ``|p_(k+1) + u|^2 - |p_k + u|^2`` is
+        linear in ``u``, so its least value over the box that holds every position's ``u`` is
+        a lower bound for all positions at once (a few operations per sample, not per placed
+        sample).  True where that bound exceeds 1e-9 of the largest squared radius (rounding is
+        1e-16 of it): then every row's computed radii increase strictly."""
+        bx, by, c, s, _ = self._placed
+        x, y = self._px, self._py
+        if x.size < 2 or self.phi.size == 0:
+            return True
+        ux, uy = c * bx - s * by, s * bx + c * by
+        dx, dy = np.diff(x), np.diff(y)
+        base = dx * (x[1:] + x[:-1]) + dy * (y[1:] + y[:-1])
+        low = (
+            base
+            + 2.0 * np.minimum(dx * ux.min(), dx * ux.max())
+            + 2.0 * np.minimum(dy * uy.min(), dy * uy.max())
+        )
+        scale = float(max(np.max(self._r_first), np.max(self._r_last))) ** 2
+        return bool(np.min(low) > 1e-9 * scale)
+
+    def _block(self, q: int, lo: int, hi: int) -> tuple[int, FloatArray, FloatArray]:
+        """Block ``q`` of positions placed over (at least) the sample columns ``lo:hi``:
+        ``(first column, radii, angles)`` of shape (positions of the block, columns)."""
+        got = self._blocks.get(q)
+        if got is not None and got[0] <= lo and got[0] + got[1].shape[1] >= hi:
+            return got
+        m = self._px.size
+        # a few columns more each side: a later call's radii near the ends of the band need
+        # one or two more, which then need no second placement of the block
+        lo, hi = max(lo - _PAD, 0), min(hi + _PAD, m)
+        if got is not None:
+            lo, hi = min(lo, got[0]), max(hi, got[0] + got[1].shape[1])
+        bx, by, c, s, shift = self._placed
+        a, b = q * self._step, min(self.phi.size, (q + 1) * self._step)
+        x, y = self._px[None, lo:hi], self._py[None, lo:hi]
+        cc, ss = c[a:b, None], s[a:b, None]
+        cx = bx[a:b, None] + x * cc + y * ss
+        cy = by[a:b, None] - x * ss + y * cc
+        r = np.hypot(cx, cy)
+        zeta = np.arctan2(cx, cy)
+        zeta -= shift[a:b, None]
+        zeta *= self.side
+        self._blocks[q] = out = (lo, r, zeta)
+        return out
 
     def _placement(
         self, phi: FloatArray
@@ -122,6 +192,13 @@ class SweptFlank:
     def boundary(self, radii: FloatArray) -> tuple[FloatArray, FloatArray]:
         """``(eta, reached)`` at ``radii`` (see :func:`swept_flank`)."""
         radii = np.asarray(radii, dtype=float)
+        if radii.size > 1 and not np.all(radii[1:] >= radii[:-1]):
+            # each radius's value depends on that radius alone: sort, and put back in order
+            order = np.argsort(radii, kind="stable")
+            eta_s, reached_s = self.boundary(radii[order])
+            eta, reached = np.empty_like(eta_s), np.empty_like(reached_s)
+            eta[order], reached[order] = eta_s, reached_s
+            return eta, reached
         phi = self.phi
         z = self._at_rows(radii)  # (n_radii, n_phi): each radius's row contiguous for argmax
         best = np.argmax(z, axis=1)
@@ -133,44 +210,83 @@ class SweptFlank:
         width = float(np.max(np.diff(phi))) if phi.size > 1 else 1e-3
         idx = np.nonzero(reached)[0]
         rr = radii[reached]
+        # the bracketing sample of the best position at each radius: where to start looking
+        # on the nearby positions
+        k_best = self._bracket(best[reached], rr)
         for _ in range(3):
             offs = np.linspace(-width, width, 21)
             cand = phi_best[reached][:, None] + offs[None, :]  # (k, 21)
-            zz = self._at_pairs(cand.ravel(), np.repeat(rr, offs.size)).reshape(cand.shape)
+            zz, kz = self._at_pairs(
+                cand.ravel(), np.repeat(rr, offs.size), np.repeat(k_best, offs.size)
+            )
+            zz, kz = zz.reshape(cand.shape), kz.reshape(cand.shape)
             k = np.argmax(zz, axis=1)
             better = zz[np.arange(k.size), k]
             upd = better > eta[reached]
             eta[idx[upd]] = better[upd]
             phi_best[idx[upd]] = cand[np.arange(k.size), k][upd]
+            k_best[upd] = kz[np.arange(k.size), k][upd]
             width /= 10.0
         return eta, reached
 
+    def _bracket(self, rows: np.ndarray, rad: FloatArray) -> np.ndarray:
+        """Per pair the flank sample ``k`` with ``r[k] <= rad < r[k + 1]`` of the flank placed at
+        position ``rows[i]`` (``m - 2`` for ``rad`` equal to the last sample's radius; ``rad``
+        within the row's radii), by bisection on exactly placed samples."""
+        lo = np.zeros(rows.size, dtype=np.intp)
+        hi = np.full(rows.size, self._px.size - 1, dtype=np.intp)
+        sel = np.nonzero(hi - lo > 1)[0]
+        while sel.size:
+            mid = (lo[sel] + hi[sel]) // 2
+            right = np.hypot(*self._place_at(mid, rows[sel])) <= rad[sel]
+            lo[sel[right]] = mid[right]
+            hi[sel[~right]] = mid[~right]
+            sel = sel[hi[sel] - lo[sel] > 1]
+        return lo
+
     def _at_rows(self, radii: FloatArray) -> FloatArray:
-        """(n_radii, n_phi) angle of the flank at each radius for each position (-inf: not
-        reached)."""
-        r, zeta = self.r, self.zeta
-        out = np.full((radii.size, r.shape[0]), -np.inf)
+        """(n_radii, n_phi) angle of the flank at each (non-decreasing) radius for each position
+        (-inf: not reached): ``np.interp`` on the placed samples of each position, over the
+        columns of its block that hold the radii it reaches (a slice of the row: the same
+        bracketing samples, the same numbers)."""
+        n, m = self.phi.size, self._px.size
+        out = np.full((radii.size, n), -np.inf)
         # radii are reached by a placed flank between its first and last sample
-        first = np.searchsorted(radii, r[:, 0], side="left")
-        last = np.searchsorted(radii, r[:, -1], side="right")
-        if np.all(np.diff(radii) > 0):
-            for i in np.nonzero(last > first)[0]:
+        first = np.searchsorted(radii, self._r_first, side="left")
+        last = np.searchsorted(radii, self._r_last, side="right")
+        live = np.nonzero(last > first)[0]
+        if live.size == 0:
+            return out
+        k_lo = self._bracket(live, radii[first[live]])
+        k_hi = np.minimum(self._bracket(live, radii[last[live] - 1]) + 2, m)
+        blocks = live // self._step
+        starts = np.nonzero(np.diff(blocks, prepend=-1))[0]
+        ends = np.append(starts[1:], live.size)
+        for u, v in zip(starts, ends, strict=True):
+            q = int(blocks[u])
+            c0, r, zeta = self._block(q, int(k_lo[u:v].min()), int(k_hi[u:v].max()))
+            a = q * self._step
+            for i in live[u:v]:
                 lo, hi = first[i], last[i]
-                out[lo:hi, i] = _interp(radii[lo:hi], r[i], zeta[i], None, None)
-        else:  # unsorted radii: a mask per position
-            for j in range(r.shape[0]):
-                ok = (radii >= r[j, 0]) & (radii <= r[j, -1])
-                if ok.any():
-                    out[ok, j] = np.interp(radii[ok], r[j], zeta[j])
+                out[lo:hi, i] = _interp(radii[lo:hi], r[i - a], zeta[i - a], None, None)
         return out
 
-    def _at_pairs(self, phi: FloatArray, radii: FloatArray) -> FloatArray:
-        """Angle of the flank at ``radii[i]`` for position ``phi[i]`` (-inf: not reached).
+    def _at_pairs(
+        self, phi: FloatArray, radii: FloatArray, guess: np.ndarray | None = None
+    ) -> tuple[FloatArray, np.ndarray]:
+        """Angle of the flank at ``radii[i]`` for position ``phi[i]`` (-inf: not reached), and
+        the bracketing flank sample of each pair (-1: not reached).
 
-        Only the flank samples a pair needs are placed: its first and last (is the radius
-        reached?), those a bisection on the sample index visits, and the bracketing pair,
-        interpolated with the formula of ``np.interp`` (numpy's ``arr_interp``) on the same
-        numbers.  The positions lie within one grid step of the checked ones.
+        Only the flank samples a pair needs are placed.  With ``guess`` (a sample index per
+        pair, e.g. the bracket of a nearby position at the same radius) the samples ``guess``
+        and ``guess + 1`` are placed first and the pair moved by one sample at a time (up to
+        :data:`_STEPS` times) while the radius lies outside them; a pair so bracketed
+        (``r[k] <= R < r[k + 1]``, which also means reached) has found the only such ``k`` of
+        its monotone flank.  Every other pair is bracketed the general way: its first and last
+        sample (is the radius reached?), a bisection on the sample index, and np.interp's end
+        case ``R == r[-1]``.  Both interpolate with the formula of ``np.interp`` (numpy's
+        ``arr_interp``) on the same numbers as placing the flank whole.  The positions lie
+        within one grid step of the checked ones.
         """
         bx, by, c, s, shift = self._placement(phi)
         px, py = self._px, self._py
@@ -180,13 +296,70 @@ class SweptFlank:
             x, y, cc, ss = px[j], py[j], c[rows], s[rows]
             return bx[rows] + x * cc + y * ss, by[rows] - x * ss + y * cc
 
-        pair = np.arange(phi.size)
-        last = np.full(phi.size, m - 1, dtype=np.intp)
-        r_lo = np.hypot(*place(np.zeros(phi.size, dtype=np.intp), pair))
-        r_hi = np.hypot(*place(last, pair))
+        def interpolate(
+            x0: FloatArray, y0: FloatArray, x1: FloatArray, y1: FloatArray, rows: np.ndarray
+        ) -> tuple[FloatArray, FloatArray]:
+            """np.interp's value between the placed samples (x0, y0) and (x1, y1), and r0."""
+            rad = radii[rows]
+            r0, r1 = np.hypot(x0, y0), np.hypot(x1, y1)
+            e0 = (np.arctan2(x0, y0) - shift[rows]) * self.side
+            e1 = (np.arctan2(x1, y1) - shift[rows]) * self.side
+            with np.errstate(invalid="ignore", divide="ignore"):
+                slope = (e1 - e0) / (r1 - r0)
+                val = slope * (rad - r0) + e0
+                bad = np.isnan(val)
+                if bad.any():  # np.interp: try the other end, then the flat segment
+                    val[bad] = (slope * (rad - r1) + e1)[bad]
+                    flat = bad & np.isnan(val) & (e0 == e1)
+                    val[flat] = e0[flat]
+            return np.where(rad == r0, e0, val), r0
+
         out = np.full(phi.size, -np.inf)
-        ok = (radii >= r_lo) & (radii <= r_hi)
-        rows, rad = pair[ok], radii[ok]
+        bracket = np.full(phi.size, -1, dtype=np.intp)
+        pair = np.arange(phi.size)
+        if guess is not None and m > 1:
+            g = np.clip(guess, 0, m - 2)
+            x0, y0 = place(g, pair)
+            x1, y1 = place(g + 1, pair)
+            r0, r1 = np.hypot(x0, y0), np.hypot(x1, y1)
+            rows = pair
+            for step in range(_STEPS + 1):
+                rad = radii[rows]
+                found = (r0 <= rad) & (rad < r1)
+                if found.any():
+                    hit = rows[found]
+                    out[hit] = interpolate(x0[found], y0[found], x1[found], y1[found], hit)[0]
+                    bracket[hit] = g[found]
+                down = (r0 > rad) & (g > 0)
+                up = (r1 <= rad) & (g < m - 2)
+                move = down | up
+                if step == _STEPS or not move.any():
+                    break
+                rows, g, down = rows[move], g[move], down[move]
+                x0, y0, x1, y1 = x0[move], y0[move], x1[move], y1[move]
+                r0, r1 = r0[move], r1[move]
+                # one sample down (the lower sample becomes the upper) or up
+                g = np.where(down, g - 1, g + 1)
+                xn, yn = place(np.where(down, g, g + 1), rows)
+                rn = np.hypot(xn, yn)
+                x0, y0, r0, x1, y1, r1 = (
+                    np.where(down, xn, x1),
+                    np.where(down, yn, y1),
+                    np.where(down, rn, r1),
+                    np.where(down, x0, xn),
+                    np.where(down, y0, yn),
+                    np.where(down, r0, rn),
+                )
+            rest = np.nonzero(bracket < 0)[0]
+        else:
+            rest = pair
+        if rest.size == 0:
+            return out, bracket
+        last = np.full(rest.size, m - 1, dtype=np.intp)
+        r_lo = np.hypot(*place(np.zeros(rest.size, dtype=np.intp), rest))
+        r_hi = np.hypot(*place(last, rest))
+        ok = (radii[rest] >= r_lo) & (radii[rest] <= r_hi)
+        rows, rad = rest[ok], radii[rest[ok]]
         lo = np.zeros(rows.size, dtype=np.intp)
         hi = last[ok]
         # invariant r[lo] <= R < r[hi] (R == r[-1] is np.interp's end case, below)
@@ -199,24 +372,14 @@ class SweptFlank:
             sel = sel[hi[sel] - lo[sel] > 1]
         x0, y0 = place(lo, rows)
         x1, y1 = place(lo + 1, rows)
-        r0, r1 = np.hypot(x0, y0), np.hypot(x1, y1)
-        e0 = (np.arctan2(x0, y0) - shift[rows]) * self.side
-        e1 = (np.arctan2(x1, y1) - shift[rows]) * self.side
-        with np.errstate(invalid="ignore", divide="ignore"):
-            slope = (e1 - e0) / (r1 - r0)
-            val = slope * (rad - r0) + e0
-            bad = np.isnan(val)
-            if bad.any():  # np.interp: try the other end, then the flat segment
-                val[bad] = (slope * (rad - r1) + e1)[bad]
-                flat = bad & np.isnan(val) & (e0 == e1)
-                val[flat] = e0[flat]
-        val = np.where(rad == r0, e0, val)
+        val, _ = interpolate(x0, y0, x1, y1, rows)
         end = rad == r_hi[ok]
         if end.any():
             xe, ye = place(hi[end], rows[end])
             val[end] = (np.arctan2(xe, ye) - shift[rows[end]]) * self.side
-        out[ok] = val
-        return out
+        out[rows] = val
+        bracket[rows] = lo
+        return out, bracket
 
 
 class _LastEvaluation:
