@@ -240,7 +240,10 @@ def _settings(name, step_deg, samples, sections=None):
 
 def test_a_design_too_large_for_memory_is_refused_before_computing(monkeypatch, tmp_path, capsys):
     monkeypatch.delenv("STRAINWAVE_MEMORY_LIMIT_GB", raising=False)
-    p = _settings("seed-L80", 0.001, 2000)
+    # the finest grid and the densest flanks the inputs allow: a conjugate (DCTA) CS needs its
+    # swept boundary over every position (an involute design's backlash maps go in blocks and
+    # stay near 0.3 GB even here)
+    p = _settings("dcta-100-102", 0.001, 2000)
     t = time.perf_counter()
     with pytest.raises(InputError) as exc:
         design(p)
@@ -254,8 +257,8 @@ def test_a_design_too_large_for_memory_is_refused_before_computing(monkeypatch, 
     assert need > 10 * 2**30 and points > 1e9
     # the CLI: exit 2 with the one-line message, before any computation
     cfg = tmp_path / "big.toml"
-    cfg.write_text(preset_text("seed-L80").replace(
-        "backlash_step_deg = 0.05", "backlash_step_deg = 0.001\nflank_samples = 2000"))  # fmt: skip
+    finest = "[analysis]\nbacklash_step_deg = 0.001\nflank_samples = 2000\n"
+    cfg.write_text(preset_text("dcta-100-102").replace("[analysis]\n", finest))
     t = time.perf_counter()
     assert main(["design", str(cfg), "--out", str(tmp_path / "o"), "--no-bundle"]) == 2
     assert time.perf_counter() - t < 1.0
@@ -269,6 +272,7 @@ def test_a_design_too_large_for_memory_is_refused_before_computing(monkeypatch, 
     monkeypatch.delenv("STRAINWAVE_MEMORY_LIMIT_GB")
     with pytest.raises(InputError, match=r"limit 0\.01 GB"):
         design(load_preset("seed-L80"), memory_limit_gb=0.01)
+    assert estimate(_settings("seed-L80", 0.001, 2000))[1] < 0.5 * 2**30
 
 
 @pytest.mark.parametrize("name", preset_names())

@@ -191,8 +191,8 @@ def backlash_curves(
     idx, ux, uy, offset = placed
     px, py = pts[:, 0], pts[:, 1]
     m = t.size
-    for a in range(0, idx.size, _BLOCK):
-        b = min(a + _BLOCK, idx.size)
+    for a in range(0, idx.size, BLOCK_ROWS):
+        b = min(a + BLOCK_ROWS, idx.size)
         u = px[None, :] + ux[a:b, None]
         v = py[None, :] + uy[a:b, None]
         r2 = u * u + v * v
@@ -213,7 +213,7 @@ def backlash_curves(
 
 # rows per block of the backlash evaluation: a block's arrays stay in the core's cache and its
 # column window is the union of its rows' CS bands (47 % of the samples for seed-L80)
-_BLOCK = 512
+BLOCK_ROWS = 512
 
 
 def _window_min(

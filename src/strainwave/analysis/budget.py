@@ -6,23 +6,28 @@ design whose estimated peak memory exceeds the limit stops with an
 change.  The limit is 2 GB unless the keyword ``memory_limit_gb`` of ``design()`` or the
 environment variable ``STRAINWAVE_MEMORY_LIMIT_GB`` says otherwise.
 
-The model (docs/method.md, "Resource guard").  The largest arrays are built one section and one
-flank at a time, so the peak is the largest *stage*, not the sum over sections:
+The model (docs/performance.md, "Memory").  The largest arrays are built one stage at a
+time, so the peak is the largest *stage*, plus what the results keep:
 
-* backlash: every material angle of the half-wave grid (``2 pi / waves / backlash_step``
-  positions) times the flank samples (``flank_samples``; 4x for a non-involute tooth, as in
-  ``design()``), about ``BACKLASH_ARRAYS`` float64 arrays of that size live at once;
+* backlash: blocks of ``BLOCK_ROWS`` material angles of the half-wave grid times the flank
+  samples (``flank_samples``; 4x for a non-involute tooth, as in ``design()``), about
+  ``BACKLASH_ARRAYS`` float64 arrays of that size live at once;
 * envelope: the flank parameters (``flank_samples``; 10x for a non-involute tooth) times the
   bracketing grid of the equation of meshing (``2 pi / waves / Tolerances.bracket_step``);
 * swept boundary (non-involute only): the positions times the swept-flank samples
-  (``SWEPT_SAMPLES``), and the positions times the node radii.
+  (``SWEPT_SAMPLES``), and the positions times the node radii;
+* kept: ``RESULT_FLOATS`` float64 per position and section (the backlash maps of both flanks
+  against the spatial and planar CS and the variant, their masks) and ``SECTION_BYTES`` per
+  section (its curves, envelopes and profile).
 
-The work (``points``) is the sum of those sizes over sections and both flanks.  The constants
-were calibrated against the peak ``ru_maxrss`` of a fresh process (and ``tracemalloc``):
-measured / estimated peak = 0.83 (seed-L80, 0.02 deg, 200 samples: 168 / 202 MB), 0.92
-(0.01 deg, 400: 415 / 450 MB), 0.96 (0.005 deg, 600: 1069 / 1109 MB), 0.76 (dcta-100-102,
-0.05 deg, 200: 280 / 367 MB) and 1.08 (dcta, 0.1 deg, 40: 264 / 244 MB).  The estimate counts
-every position of the grid as engaged, an upper bound of the backlash stage.
+The work (``points``) is the sum of the stage sizes over sections and both flanks.  The
+involute constants were fitted (least squares) to ``tracemalloc``'s peak over nine seed-L80 /
+seed-L50 settings (0.05-0.005 deg, 81-600 samples, 2-9 sections): measured / estimated array
+peak 0.93-1.31 (seed-L80, 0.02 deg, 200 samples, 2 sections: 7.7 / 7.8 MB); before the blocked
+backlash evaluation the same design peaked at 86 MB.  The swept-boundary constants were
+calibrated against the peak ``ru_maxrss`` of a fresh process (dcta-100-102, 0.05 deg, 200:
+280 / 367 MB; 0.1 deg, 40: 264 / 244 MB).  The estimate counts every position of the grid as
+engaged, an upper bound of the backlash stage.
 """
 
 from __future__ import annotations
@@ -33,6 +38,7 @@ from typing import TYPE_CHECKING
 
 from ..errors import InputError
 from ..tolerances import DEFAULT_TOLERANCES, Tolerances
+from .backlash import BLOCK_ROWS
 
 if TYPE_CHECKING:
     from ..params import DesignParams
@@ -50,10 +56,14 @@ MEMORY_LIMIT_ENV = "STRAINWAVE_MEMORY_LIMIT_GB"
 
 BASE_BYTES = 120 * 2**20
 """Interpreter, numpy and scipy, the neutral curves and the results (measured ~90-120 MB)."""
-BACKLASH_ARRAYS = 6.0
-"""float64 arrays of (positions x flank samples) alive at the peak of the backlash stage."""
-ENVELOPE_ARRAYS = 6.0
-"""float64 arrays of (flank parameters x bracket grid) alive while the envelope is bracketed."""
+BACKLASH_ARRAYS = 6.7
+"""float64 arrays of (block positions x flank samples) alive at the peak of the backlash stage."""
+ENVELOPE_ARRAYS = 4.8
+"""float64 arrays of (flank parameters x bracket grid) alive while an envelope is bracketed."""
+RESULT_FLOATS = 10.2
+"""float64 kept per backlash position and section (maps, masks)."""
+SECTION_BYTES = 400_000
+"""Kept per section: its neutral curves, envelopes, fit and profile."""
 SWEPT_SAMPLES = 600
 """Samples of the FS flank in the swept-boundary sweep (conjugate.swept.swept_flank)."""
 SWEPT_ARRAYS = 6.0
@@ -83,8 +93,10 @@ def estimate(params: DesignParams, tolerances: Tolerances = DEFAULT_TOLERANCES) 
     envelope = n_env * n_grid
     swept = 0 if involute else n_phi * max(SWEPT_SAMPLES, SWEPT_RADII)
     points = sections * 2 * (backlash + envelope + swept)
-    peak = max(BACKLASH_ARRAYS * backlash, ENVELOPE_ARRAYS * 2 * envelope, SWEPT_ARRAYS * swept)
-    return int(points), int(BASE_BYTES + 8 * peak)
+    block = min(n_phi, BLOCK_ROWS) * n_bl
+    stage = max(BACKLASH_ARRAYS * block, ENVELOPE_ARRAYS * envelope, SWEPT_ARRAYS * swept)
+    kept = sections * (SECTION_BYTES + 8 * RESULT_FLOATS * n_phi)
+    return int(points), int(BASE_BYTES + kept + 8 * stage)
 
 
 def memory_limit_gb(limit: float | None = None) -> float:
