@@ -52,10 +52,13 @@ def _corpus() -> list[tuple[str, bytes]]:
             "too-small-deformation",
             seed.replace(b"deformation_coefficient = 1.0", b"deformation_coefficient = 0.05"),
         ),
-        (
+        (  # the finest inputs on a conjugate CS: its swept boundary needs 12 GB (an involute
+            # design stays near 0.3 GB there: its backlash maps go in blocks)
             "memory",
-            seed.replace(
-                b"backlash_step_deg = 0.05", b"backlash_step_deg = 0.001\nflank_samples = 2000"
+            preset_text("dcta-100-102")
+            .encode()
+            .replace(
+                b"[analysis]\n", b"[analysis]\nbacklash_step_deg = 0.001\nflank_samples = 2000\n"
             ),
         ),
         (
