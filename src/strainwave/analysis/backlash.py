@@ -172,10 +172,13 @@ def backlash_curves(
     The same gap as :func:`flank_in_space` gives, evaluated in the tooth's axis frame: a flank
     point ``p`` lies at ``R(a) (p + B')`` with ``B'`` the tooth's base point turned back by the
     axis angle ``a``, so its radius is ``|p + B'|`` and its polar angle ``a + angle(p + B')``
-    (two passes over the samples instead of eight).  Radii are compared squared.  Where a row
-    of samples is radially monotone (the FS flank always is in practice) the tip / root circle
-    crossings follow from counts; other rows take the general path.  The result equals the
-    straightforward evaluation to rounding (1e-12 mm, tests/test_speed_invariance.py).
+    (two passes over the samples instead of eight).  Radii are compared squared.  Positions go
+    in blocks of :data:`BLOCK_ROWS`; where every row of a block is radially monotone (the FS
+    flank always is in practice) the block is evaluated only over the columns of its rows' CS
+    bands (one more each side) and the tip / root circle crossings follow from each row's first
+    sample beyond the circle; other blocks take every column and find crossings one by one.
+    The result equals the CS-frame evaluation to rounding (1e-12 mm; the old kernel is kept
+    verbatim in tests/test_speed_invariance.py).
     """
     phi = np.asarray(phi, dtype=float)
     out = np.full((len(profiles), phi.size), np.inf)
