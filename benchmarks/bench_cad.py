@@ -1,11 +1,15 @@
 """Timings of the CAD adapter on this machine (issue 3 targets in brackets).
 
-    .venv/bin/python benchmarks/bench_cad.py [--repeat N]
+    .venv/bin/python benchmarks/bench_cad.py [--repeat N] [--command]
 
 Prints median wall times of: the full 202-tooth 9-section spatial CS built and written as STEP
 (<= 15 s), the deformed 200-tooth FS (<= 30 s), the interference screen of the full FS and CS by
 the mesh route (<= 5 s), one section clearance on the meshing-sector solids (<= 2 s), the peak
-resident memory (<= 2 GB), and a fixed reference workload (numpy) to compare machines.
+resident memory (<= 2 GB), and a fixed reference workload (numpy) to compare machines; then
+(issue 11, <= 12 s) the whole command ``strainwave cad --example seed-L80`` as a process, with
+its default checks and with ``--no-check``, median of N runs (at least 3), beside the same
+reference measured in the same run, and the steps of its last checked run.  ``--command``: only
+the command.
 """
 
 from __future__ import annotations
@@ -37,14 +41,18 @@ def _command(repeat: int) -> int:
     process (the ratio is steadier than the seconds on a shared machine)."""
     import json
     import os
+    import re
     import subprocess
 
+    repeat = max(repeat, 3)
     t_ref, _ = _median(
         lambda: np.linalg.eigvalsh(np.random.default_rng(0).random((600, 600)) + np.eye(600)),
         repeat,
     )
     base = [sys.executable, "-m", "strainwave", "cad", "--example", "seed-L80"]
     rows = []
+    steps = ""
+    load0 = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
         for label, extra in (("with checks (default)", []), ("--no-check", ["--no-check"])):
             times, cpus = [], []
@@ -52,22 +60,29 @@ def _command(repeat: int) -> int:
                 out = f"{tmp}/{len(rows)}-{i}"
                 r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
                 t = time.perf_counter()
-                subprocess.run([*base, *extra, "--out", out], check=True, capture_output=True)
+                run = subprocess.run(
+                    [*base, *extra, "--out", out], check=True, capture_output=True, text=True
+                )
                 times.append(time.perf_counter() - t)
                 r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-                # CPU of the process and its forked worker (both waited for): less sensitive to
+                # CPU of the process and its forked workers (all waited for): less sensitive to
                 # the other users of a shared machine than the wall time
                 cpus.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
+                if not extra:
+                    steps = run.stderr
             rep = json.loads(pathlib.Path(out, "cad_checks.json").read_text())
             rows.append((label, times, cpus, rep))
     load = os.getloadavg()[0]
-    print(f"strainwave cad --example seed-L80 (median of {repeat} runs, load average {load:.1f})")
+    print(
+        f"strainwave cad --example seed-L80 (median of {repeat} runs, {os.cpu_count()} CPUs, "
+        f"load average {load0:.1f} before, {load:.1f} after)"
+    )
     for label, times, cpus, rep in rows:
         med = statistics.median(times)
         spread = f"{min(times):.1f}-{max(times):.1f}"
         print(
             f"  {label:<24} median {med:6.2f} s (runs {spread} s; {med / t_ref:5.0f}x reference), "
-            f"CPU {statistics.median(cpus):.1f} s in 2 processes"
+            f"CPU {statistics.median(cpus):.1f} s (all processes; target <= 12 s wall)"
         )
         if "checks" in rep:
             ch = rep["checks"]
@@ -77,11 +92,18 @@ def _command(repeat: int) -> int:
                 f"  {'':<24} interference {v:.2e} mm^3, clearance vs core max "
                 f"{sc['max_difference_mm'] * 1e3:.3f} um over {sc['compared']} flanks"
             )
-    print(f"  reference numpy eigvalsh 600x600: {t_ref:.3f} s")
+    print(f"  reference numpy eigvalsh 600x600: {t_ref:.3f} s (in this run)")
     print(
-        "  target <= 12 s; before issue 11: 26-35 s wall, 24.8 s CPU (no checks, no cup, "
-        "one process)"
+        "  target <= 12 s; before issue 11: 26-35 s wall, 24.8 s CPU (no checks, no cup, one "
+        "process); before the task pool (00e5c0c): 20.4 s wall, 25.6 s CPU checked, 15.7 s / "
+        "23.8 s --no-check"
     )
+    # the steps of the last checked run: "cad [k/n] what (t s)" on stderr
+    marks = re.findall(r"cad \[(\d+)/(\d+)\] (.*) \(([\d.]+) s\)", steps)
+    if marks:
+        print("  steps of the last checked run (time since the CAD stage began):")
+        for k, n, what, t in marks:
+            print(f"    {float(t):5.1f} s  [{k}/{n}] {what}")
     return 0
 
 
@@ -92,7 +114,7 @@ def main() -> int:
         "--command",
         action="store_true",
         help="only time `strainwave cad --example seed-L80` as a process (issue 11: <= 12 s; "
-        "26-35 s before), beside the numpy reference",
+        "26-35 s before), beside the numpy reference (the full benchmark ends with it too)",
     )
     args = ap.parse_args()
     if args.command:
@@ -175,7 +197,8 @@ def main() -> int:
     )
     print(f"  section-5 clearance vs core backlash, right flank: max |diff| = {agree * 1e3:.3f} um")
     print(f"  CS volume {occ.volume(cs.shape):.3f} mm^3, FS volume {occ.volume(fs.shape):.3f} mm^3")
-    return 0
+    print()
+    return _command(args.repeat)
 
 
 if __name__ == "__main__":

@@ -16,7 +16,7 @@ pytest.importorskip("build123d")
 pytest.importorskip("manifold3d")
 pytest.importorskip("trimesh")
 
-from strainwave.cad import CadError, checks, occ, solids
+from strainwave.cad import CadError, checks, cup, export, occ, profiles, solids
 from strainwave.cad.command import run_cad
 from strainwave.cad.profiles import (
     SamplingParams,
@@ -309,3 +309,180 @@ def test_interference_verdict_falls_back_on_the_exact_sector_common():
     assert summary_lines(report(3.04, 3.8e-6))[0].endswith("11-tooth sectors 3.8e-06 mm^3)")
     assert summary_lines(report(3.04, 0.35))[0].endswith("INTERFERENCE")
     assert summary_lines(report(3.04, None))[0].endswith("INTERFERENCE")
+
+
+def _loops(r):
+    geom = r.geometry
+    samp = solids._for_profile(geom, profiles.DEFAULT_SAMPLING)
+    curves, _ = solids._section_curves(r)
+    geoms = solids.fs_geometries(r)[::-1]
+    out = [profiles.fs_loop(geoms[0], curves[0], 0.0, None, samp)]
+    out.append(profiles.bore_loop(geom, curves[-1], 0.0, samp))
+    out.append(profiles.cs_loop(r.sections[0].profile, geom.z2, None, 66.0, samp))
+    out.append(profiles.cs_loop(r.sections[4].profile, geom.z2, list(range(-5, 6)), 66.0, samp))
+    out.append(profiles.cs_outer_loop(66.0))
+    out.append(profiles.circle_loop(np.array([1.0, -2.0]), 7.5))
+    return out
+
+
+# issue 11 (strainwave cad <= 12 s): the fast paths against the straightforward results
+
+
+def test_sample_counts_equal_the_per_edge_counts(l80):
+    """The sample counts computed for the edges of one kind and point count at once are those
+    of :func:`profiles._sample_count` edge by edge (so the polygons are the same points)."""
+    for lp in _loops(l80[1]):
+        assert profiles._sample_counts(lp, 64) == [profiles._sample_count(e, 64) for e in lp]
+
+
+def test_loop_area_is_the_exact_shoelace_of_its_polygon(l80):
+    """The pairwise sum of cross products equals the long-double shoelace of the same polygon
+    to 1e-13 (the two BLAS dot products it replaces were 3e-11 off on these rings); the
+    polygon's area of a circle is the circle's to the chord deficit."""
+    for lp in _loops(l80[1]):
+        p = profiles.loop_points(lp)
+        x, y = p[:, 0].astype(np.longdouble), p[:, 1].astype(np.longdouble)
+        exact = abs(np.sum(x * np.roll(y, -1) - y * np.roll(x, -1))) / 2
+        assert abs(profiles.loop_area(lp) - float(exact)) <= 1e-13 * float(exact)
+    # ~5 um chords on r = 7.5 mm: the polygon lacks ~2 pi c^2 / 12 = 1.3e-5 mm^2 (7e-8)
+    assert profiles.loop_area(profiles.circle_loop(np.zeros(2), 7.5)) == pytest.approx(
+        np.pi * 7.5**2, rel=1.5e-7
+    )
+    for lp in _loops(l80[1]):  # the sense: the vertex polygon's signed area
+        q = np.vstack([e.points for e in lp])
+        signed = np.sum(q[:, 0] * np.roll(q[:, 1], -1) - q[:, 1] * np.roll(q[:, 0], -1))
+        assert profiles.loop_is_ccw(lp) == (signed > 0)
+
+
+@pytest.mark.parametrize("name", ["planar", "fs", "cup", "wg"])
+def test_orient_by_volume_is_the_classified_orientation(l80, name):
+    """``with_volume``: the solid oriented by the sign of its volume is the solid that
+    ``BRepLib::OrientClosedSolid`` gives (same orientation, same volume to the last bit), and
+    the volume kept in the part is :func:`occ.volume` of it."""
+    build = {
+        "planar": lambda **k: solids.build_circular_spline(l80[1], "planar", **k),
+        "fs": lambda **k: solids.build_flexspline(l80[1], **k),
+        "cup": lambda **k: cup.build_flexspline_cup(l80[1], **k),
+        "wg": lambda **k: solids.build_wave_generator(l80[1], **k),
+    }[name]
+    a, b = build(), build(with_volume=True)
+    assert a.volume is None and b.volume is not None and b.volume > 0
+    assert a.shape.Orientation() == b.shape.Orientation()
+    assert occ.volume(a.shape) == b.volume == occ.volume(b.shape)
+    assert occ.is_valid(b.shape)
+
+
+def test_orient_by_volume_reverses_an_inside_out_solid(l80):
+    part = solids.build_circular_spline(l80[1], "planar", teeth=3)
+    vol = occ.volume(part.shape)
+    part.shape.Reverse()
+    assert occ.volume(part.shape) == -vol
+    assert occ.orient_by_volume(part.shape) == vol
+    assert occ.volume(part.shape) == vol
+
+
+def _step_graph(path):
+    """The entities of a STEP file as a multiset of structural hashes (an entity's text with
+    each reference replaced by the hash of the entity it names): equal for two files that
+    differ only in the numbering and the order of their entities."""
+    import collections
+    import hashlib
+    import re
+
+    text = path.read_bytes()
+    body = text[text.index(b"DATA;") + 5 : text.rindex(b"ENDSEC;")]
+    # the writer numbers the usage occurrences on from its previous assembly in the process
+    body = re.sub(
+        rb"NEXT_ASSEMBLY_USAGE_OCCURRENCE\('\d+'", b"NEXT_ASSEMBLY_USAGE_OCCURRENCE('n'", body
+    )
+    ents = {int(m[1]): export._squeeze(m[2]) for m in export._ENTITY.finditer(body)}
+    memo: dict[int, bytes] = {}
+
+    def h(i):
+        if i not in memo:
+            t = export._REF.sub(
+                lambda m: m[0] if m[1] is None else b"<" + h(int(m[1])) + b">", ents[i]
+            )
+            memo[i] = hashlib.sha1(t).hexdigest().encode()
+        return memo[i]
+
+    for i in sorted(ents, reverse=True):  # references point forward: shallow recursion
+        h(i)
+    return collections.Counter(memo.values())
+
+
+@pytest.mark.parametrize("preset", ["seed-L80", "seed-L80-four-roller"])
+def test_assembly_from_part_files_is_the_xcaf_assembly(preset, tmp_path):
+    """The assembly made from the part files (renumbered, structure and colours added) is the
+    entity graph the XCAF writer makes from the shapes (a single solid and a compound of four
+    rollers), and reads back with its names, its solids and their volumes."""
+    from strainwave.cad.command import ASSEMBLY, PART_COLOURS
+
+    r = design(load_preset(preset))
+    shapes = {
+        "circular_spline": solids.build_circular_spline(r, "spatial", teeth=3).shape,
+        "flexspline": solids.build_flexspline(r, teeth=3).shape,
+        "wave_generator": solids.build_wave_generator(r).shape,
+    }
+    for n, s in shapes.items():
+        export.write_step(s, tmp_path / f"{n}.step", n)
+    export.write_assembly(shapes, tmp_path / "xcaf.step", PART_COLOURS)
+    parts = {n: tmp_path / f"{n}.step" for n in ASSEMBLY}
+    tols = {n: export.shape_tolerances(s) for n, s in shapes.items()}
+    export.write_assembly_from_steps(parts, tmp_path / "merged.step", tols, PART_COLOURS)
+    assert _step_graph(tmp_path / "merged.step") == _step_graph(tmp_path / "xcaf.step")
+    text = (tmp_path / "merged.step").read_text()
+    for k, n in enumerate(ASSEMBLY):  # as the writer numbers them in a new process
+        assert f"NEXT_ASSEMBLY_USAGE_OCCURRENCE('{k + 1}','{n}','',#5," in text
+    names = export.step_product_names(tmp_path / "merged.step")
+    assert names == ["strainwave_assembly", *ASSEMBLY]
+    back = occ.read_step(tmp_path / "merged.step")
+    assert occ.count(back, "solid") == sum(occ.count(s, "solid") for s in shapes.values())
+    vol = sum(occ.volume(s) for s in shapes.values())
+    assert occ.volume(back) == pytest.approx(vol, rel=1e-9)
+    with pytest.raises(CadError, match="predefined STEP colour"):
+        export.write_assembly_from_steps(
+            parts, tmp_path / "red.step", tols, {"flexspline": (1.0, 0.0, 0.0)}
+        )
+    with pytest.raises(CadError, match="not the part file of 'flexspline'"):
+        export.write_assembly_from_steps(
+            {"flexspline": parts["circular_spline"]}, tmp_path / "x", tols
+        )
+
+
+def test_shift_refs_is_the_plain_substitution(tmp_path):
+    """The reference renumbering (empty strings set aside) is the plain substitution: on a part
+    file, and on strings that hold ``#`` and escaped quotes."""
+    text = b"#5 = X('a #3 b','',#12,(#7,#999));\n#6 = Y('it''s #5','''',#10,'');\n"
+    assert export._shift_refs(text, 5, 1000, 95) == export._shift_refs_plain(text, 5, 1000, 95)
+    assert b"'a #3 b'" in export._shift_refs(text, 5, 1000, 95)
+    assert b"#1094" in export._shift_refs(text, 5, 1000, 95)
+    with pytest.raises(CadError, match="outside"):
+        export._shift_refs(text, 8, 1000, 1)
+    r = design(load_preset("seed-L80"))
+    export.write_step(solids.build_flexspline(r, teeth=3).shape, tmp_path / "f.step", "flexspline")
+    f = export._PartFile(tmp_path / "f.step", "flexspline")
+    assert export._shift_refs(f.geometry, 15, f.count, 4321) == export._shift_refs_plain(
+        f.geometry, 15, f.count, 4321
+    )
+
+
+def test_run_cad_in_workers_is_the_run_in_one_process(l80, tmp_path):
+    """Tasks in 3 worker processes write what one process writes: the same files, STEP files
+    equal but for their time stamp, STL files and cad_checks.json (but its timings) equal."""
+    import json
+    import re
+
+    p, r = l80
+    one = run_cad(p, r, tmp_path / "one", teeth=3, jobs=1)
+    three = run_cad(p, r, tmp_path / "three", teeth=3, jobs=3)
+    assert [f.name for f in one] == [f.name for f in three]
+    for a, b in zip(one, three, strict=True):
+        x, y = a.read_bytes(), b.read_bytes()
+        if a.suffix == ".step":
+            x, y = (re.sub(rb"FILE_NAME\([^;]*;", b"", t, count=1) for t in (x, y))
+        if a.name == "cad_checks.json":
+            x, y = (json.loads(t) for t in (x, y))
+            for d in (x, y):
+                d["checks"]["interference"].pop("seconds")
+        assert x == y, a.name

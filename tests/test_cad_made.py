@@ -250,11 +250,14 @@ RECORDED = {
 
 def test_speed_ups_leave_the_solids_unchanged(run):
     """OCC volume to 1e-9 (the adaptive integration's order of operations), the numpy estimate
-    to 1e-12, the clearance check to 1e-9 mm of its recorded 0.0724 um."""
+    to 5e-11 (recorded with the shoelace as two BLAS dot products, whose cancellation left the
+    section areas up to 3e-11 off and dependent on the BLAS thread count; the pairwise sum is
+    within 5e-15 of the long-double shoelace: measured moves 6e-13 to 1.4e-11), the clearance
+    check to 1e-9 mm of its recorded 0.0724 um."""
     _, _, _, _, report, _ = run
     for name, (vol, est) in RECORDED.items():
         e = report["parts"][name]
         assert e["volume_mm3"] == pytest.approx(vol, rel=1e-9), name
-        assert e["estimate_mm3"] == pytest.approx(est, rel=1e-12), name
+        assert e["estimate_mm3"] == pytest.approx(est, rel=5e-11), name
     diff = report["checks"]["section_clearance"]["max_difference_mm"]
     assert diff == pytest.approx(7.235122175856118e-05, abs=1e-9)

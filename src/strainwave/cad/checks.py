@@ -119,7 +119,9 @@ def _closed(shape) -> bool:
 
 def check_solid(part: Part) -> SolidCheck:
     """Validity, closedness, solid count and volume against :func:`volume_estimate`.  A
-    multi-solid part (``part.solid_count > 1``) is valid and closed only if every solid is."""
+    multi-solid part (``part.solid_count > 1``) is valid and closed only if every solid is.
+    The volume is ``part.volume`` when the builder computed it (``with_volume``: the same
+    :func:`occ.volume`), else computed here."""
     s = part.shape
     parts = occ.solids(s) if part.solid_count > 1 else [s]
     return SolidCheck(
@@ -129,7 +131,7 @@ def check_solid(part: Part) -> SolidCheck:
         all(_closed(x) for x in parts),
         occ.count(s, "solid"),
         occ.count(s, "face"),
-        occ.volume(s),
+        part.volume if part.volume is not None else occ.volume(s),
         volume_estimate(part),
         part.solid_count,
     )

@@ -17,10 +17,12 @@
   (unless ``check=False``) the interference and section-clearance checks
   (:mod:`strainwave.cad.run_checks`).
 
-The parts outside the assembly and the clearance check are built in a second process
-(``jobs=2``, fork) while this one builds the assembly parts.  Every file is first written to a
-hidden temporary directory inside ``out_dir`` and moved into place with :func:`os.replace`
-only after all parts were built and checked, so a failure never leaves a half-written file.
+The parts and the checks are independent tasks run by ``jobs`` forked worker processes (default:
+one per CPU), longest first; ``assembly.step`` is made from the three part files once they are
+written (:func:`strainwave.cad.export.write_assembly_from_steps`), the interference screen
+reads the two STL files.  Every file is first written to a hidden temporary directory inside
+``out_dir`` and moved into place with :func:`os.replace` only after all parts were built and
+checked, so a failure never leaves a half-written file.
 """
 
 from __future__ import annotations
@@ -30,12 +32,15 @@ import math
 import multiprocessing
 import os
 import pathlib
+import queue
 import shutil
+import signal
 import tempfile
-import threading
 import time
 from collections.abc import Callable
 from typing import Any
+
+import numpy as np
 
 from ..design import DesignResult
 from ..enums import Compensation
@@ -55,9 +60,6 @@ PART_COLOURS = {
     "wave_generator": (0.20, 0.45, 0.80),
 }
 ASSEMBLY = ("circular_spline", "flexspline", "wave_generator")
-#: the parts built, checked and written in this process (the second process does the others;
-#: the wave generator, cheap to build, is built here again for the assembly only)
-MAIN_PARTS = ("circular_spline", "flexspline")
 
 Progress = Callable[[int, int, str], None]
 
@@ -85,15 +87,17 @@ def _build(
             "circular_spline_ruled": "ruled",
             "circular_spline_planar": "planar",
         }[name]
-        part = build_circular_spline(result, model, teeth=teeth, wg_angle=phi_h, outer_radius=outer)
+        part = build_circular_spline(
+            result, model, teeth=teeth, wg_angle=phi_h, outer_radius=outer, with_volume=True
+        )
     elif name == "flexspline":
-        part = build_flexspline(result, wg_angle=phi_h, teeth=teeth)
+        part = build_flexspline(result, wg_angle=phi_h, teeth=teeth, with_volume=True)
     elif name == "flexspline_cup":
         from .cup import build_flexspline_cup
 
-        part = build_flexspline_cup(result)
+        part = build_flexspline_cup(result, with_volume=True)
     else:
-        part = build_wave_generator(result, wg_angle=phi_h)
+        part = build_wave_generator(result, wg_angle=phi_h, with_volume=True)
     part.name = name
     return part
 
@@ -137,43 +141,134 @@ def _make_part(
         c = part.meta["cup"]
         entry["cup_mm"] = {k: getattr(c, k) for k in c.__dataclass_fields__}
     export.write_step(part.shape, tmp / f"{name}.step", name)
+    if name in ASSEMBLY:  # what the assembly (another task, maybe another process) needs
+        faces, edges, vertices = export.shape_tolerances(part.shape)
+        np.savez(_tolerance_file(tmp, name), faces=faces, edges=edges, vertices=vertices)
     if opts["stl"]:
         export.write_stl(part.shape, tmp / f"{name}.stl")
     say(f"wrote {name}.step" + (" and .stl" if opts["stl"] else ""))
     return part, entry
 
 
-def _side_job(
-    names: list[tuple[str, str]],
-    result: DesignResult,
-    opts: dict[str, Any],
-    tmp: pathlib.Path,
-    messages: Any,
+#: The independent tasks, longest first (measured on seed-L80: CS and FS ~4.5 s of CPU each, the
+#: cup ~2.7 s, the ruled and planar CS ~2.2 s, the clearance check ~1.5 s, the WG ~0.3 s), so
+#: that the workers that finish first take the short ones; the WG early: the assembly needs it.
+TASK_ORDER = (
+    "flexspline",
+    "circular_spline",
+    "wave_generator",
+    "flexspline_cup",
+    "circular_spline_ruled",
+    "circular_spline_planar",
+    "clearance",
+)
+
+
+def _tolerance_file(tmp: pathlib.Path, name: str) -> pathlib.Path:
+    """The sub-shape tolerances of an assembly part (in the run's temporary directory only)."""
+    return tmp / f".{name}.tolerances.npz"
+
+
+def _assembly(tmp: pathlib.Path, say: Callable[[str], None]) -> None:
+    """``assembly.step`` from the part files already written (no second STEP transfer)."""
+    say("writing assembly.step")
+    tolerances = {}
+    for n in ASSEMBLY:
+        with np.load(_tolerance_file(tmp, n)) as z:
+            tolerances[n] = (z["faces"], z["edges"], z["vertices"])
+    export.write_assembly_from_steps(
+        {n: tmp / f"{n}.step" for n in ASSEMBLY}, tmp / "assembly.step", tolerances, PART_COLOURS
+    )
+
+
+def _interference(
+    result: DesignResult, opts: dict[str, Any], tmp: pathlib.Path, say: Callable[[str], None]
 ) -> dict[str, Any]:
-    """The second process: the parts outside the assembly and the clearance check."""
-    out: dict[str, Any] = {"parts": {}, "clearance": None}
+    """The interference screen on the STL meshes written (and, above its resolution, the exact
+    common of the sector solids): the ``checks.interference`` entry of cad_checks.json."""
+    from .run_checks import (
+        CLEARANCE_TEETH,
+        INTERFERENCE_RESOLUTION,
+        sector_common,
+        stl_interference,
+    )
 
-    def say(what: str) -> None:
-        messages.put(what)
-
-    for name, label in names:
-        out["parts"][name] = _make_part(name, label, result, opts, tmp, say)[1]
-    if opts["check"]:
-        from .run_checks import clearance_check
-
-        say("section clearance check")
-        out["clearance"] = clearance_check(result, opts["phi_h"], opts["outer"])
-        say("section clearance checked")
+    say("interference check")
+    t0 = time.perf_counter()
+    vols = stl_interference(
+        tmp / "flexspline.stl", {"circular_spline": tmp / "circular_spline.stl"}
+    )
+    out: dict[str, Any] = {
+        "method": "STL meshes (manifold3d), full parts",
+        "deflection_mm": STL_TOLERANCE,
+        "resolution_mm3": INTERFERENCE_RESOLUTION,
+        "volume_mm3": vols,
+    }
+    if vols["circular_spline"] >= INTERFERENCE_RESOLUTION:  # contact or interference?
+        out["sector_teeth"] = CLEARANCE_TEETH
+        out["sector_common_mm3"] = sector_common(result, opts["phi_h"], opts["outer"])
+    out["seconds"] = time.perf_counter() - t0
     return out
 
 
-def _run_side(args: tuple, conn: Any) -> None:  # pragma: no cover - runs in the child
+def _clearance(
+    result: DesignResult, opts: dict[str, Any], say: Callable[[str], None]
+) -> dict[str, Any]:
+    from .run_checks import clearance_check
+
+    say("section clearance check")
+    out = clearance_check(result, opts["phi_h"], opts["outer"])
+    say("section clearance checked")
+    return out
+
+
+def _run_task(
+    task: str,
+    labels: dict[str, str],
+    result: DesignResult,
+    opts: dict[str, Any],
+    tmp: pathlib.Path,
+    say: Callable[[str], None],
+) -> Any:
+    """One task: a part (its cad_checks.json entry), ``clearance``, ``assembly`` or
+    ``interference``."""
+    if task == "clearance":
+        return _clearance(result, opts, say)
+    if task == "assembly":
+        return _assembly(tmp, say)
+    if task == "interference":
+        return _interference(result, opts, tmp, say)
+    return _make_part(task, labels[task], result, opts, tmp, say)[1]
+
+
+def _worker(tasks: Any, results: Any, args: tuple) -> None:  # pragma: no cover - in the child
+    """A worker process: run the tasks from ``tasks`` until None, report on ``results``.
+
+    A terminal's Ctrl-C goes to the parent, which ends the workers (SIGTERM, by default a quiet
+    exit here: not the run's :class:`~strainwave.io.signals.Interrupted` inherited by the fork)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+    def say(what: str) -> None:
+        results.put(("msg", what))
+
+    labels, result, opts, tmp = args
+    while (task := tasks.get()) is not None:
+        try:
+            results.put(("done", task, _run_task(task, labels, result, opts, tmp, say)))
+        except StrainwaveError as exc:
+            results.put(("error", task, str(exc)))
+            return
+        except Exception as exc:  # noqa: BLE001 - any failure is reported as one line
+            results.put(("error", task, f"{type(exc).__name__}: {exc}"))
+            return
+
+
+def _default_jobs() -> int:
     try:
-        conn.put(("ok", _side_job(*args)))
-    except StrainwaveError as exc:
-        conn.put(("error", str(exc)))
-    except Exception as exc:  # noqa: BLE001 - any failure of the child is reported as one line
-        conn.put(("error", f"{type(exc).__name__}: {exc}"))
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
 
 
 def run_cad(
@@ -214,8 +309,9 @@ def run_cad(
         Run the interference and section-clearance checks (:mod:`strainwave.cad.run_checks`)
         and record them in ``cad_checks.json``.
     jobs : int, optional
-        1: everything in this process; 2 (default when the machine has 2 or more CPUs): the
-        parts outside the assembly and the clearance check in a forked second process.
+        1: everything in this process; N >= 2 (default: the CPUs this process may use): the
+        parts and checks as tasks of up to N forked worker processes (longest first, the
+        assembly and the interference screen as soon as the files they read are written).
 
     Returns
     -------
@@ -238,7 +334,7 @@ def run_cad(
             f"got {teeth!r}; must be a whole number of teeth from 1 to {result.geometry.z1 - 1}",
         )
     if jobs is None:
-        jobs = 2 if (os.cpu_count() or 1) >= 2 else 1
+        jobs = _default_jobs()
     phi_h = math.radians(wg_angle_deg)
     opts = {
         "teeth": teeth,
@@ -250,27 +346,29 @@ def run_cad(
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     plan = part_plan(result, teeth)
-    main_parts = [p for p in plan if p[0] in MAIN_PARTS]
-    side_parts = [p for p in plan if p[0] not in MAIN_PARTS]
+    labels = dict(plan)
+    # the tasks and what each waits for (the assembly reads three STEP files, the interference
+    # screen two STL files)
+    after: dict[str, set[str]] = {n: set() for n in TASK_ORDER if n in labels}
+    if check:
+        after["clearance"] = set()
+    after["assembly"] = set(ASSEMBLY)
+    if check and stl:
+        after["interference"] = {"circular_spline", "flexspline"}
     # steps: building + built + wrote per part, the clearance (2), assembly, interference, done
     total = 3 * len(plan) + (2 if check else 0) + 1 + (1 if check and stl else 0) + 1
     done = 0
 
-    lock = threading.Lock()
-
     def say(what: str) -> None:
         nonlocal done
-        with lock:  # the relay thread reports the second process's steps
-            done += 1
-            if progress:
-                progress(min(done, total - 1), total, what)
+        done += 1
+        if progress:
+            progress(min(done, total - 1), total, what)
 
     tmp = pathlib.Path(tempfile.mkdtemp(prefix=".strainwave-cad-", dir=out_dir))
     umask = os.umask(0)
     os.umask(umask)
-    child = None
-    relay: threading.Thread | None = None
-    messages: Any = None
+    workers: list[Any] = []
     try:
         report: dict[str, Any] = {
             "design": params.name,
@@ -280,77 +378,21 @@ def run_cad(
             "stl_tolerance_mm": STL_TOLERANCE,
             "parts": {},
         }
-        side_args = (side_parts, result, opts, tmp)
-        if jobs >= 2:
-            ctx = multiprocessing.get_context("fork")
-            messages = ctx.Queue()
-            child = ctx.Process(target=_run_side, args=((*side_args, messages), messages))
-            child.start()
-
-        final: list[Any] = []
-        if messages is not None:
-            relay = threading.Thread(target=_relay, args=(messages, say, final), daemon=True)
-            relay.start()
-
-        parts: dict[str, Part] = {}
-        for name, label in main_parts:
-            part, entry = _make_part(name, label, result, opts, tmp, say)
-            parts[name] = part
-            report["parts"][name] = entry
-        say("writing assembly.step")
-        try:  # the same deterministic build as the second process's checked and written one
-            parts["wave_generator"] = _build("wave_generator", result, None, phi_h, None)
-        except StrainwaveError:
-            raise
-        except Exception as exc:  # noqa: BLE001 - OCC raises bare Standard_Failure subclasses
-            raise CadError(f"building wave generator failed: {type(exc).__name__}: {exc}") from None
-        export.write_assembly(
-            {n: parts[n].shape for n in ASSEMBLY}, tmp / "assembly.step", PART_COLOURS
-        )
-        checks: dict[str, Any] = {}
-        if check and stl:
-            from .run_checks import (
-                CLEARANCE_TEETH,
-                INTERFERENCE_RESOLUTION,
-                sector_common,
-                stl_interference,
-            )
-
-            say("interference check")
-            cs_stls = {"circular_spline": tmp / "circular_spline.stl"}
-            t0 = time.perf_counter()
-            vols = stl_interference(tmp / "flexspline.stl", cs_stls)
-            checks["interference"] = {
-                "method": "STL meshes (manifold3d), full parts",
-                "deflection_mm": STL_TOLERANCE,
-                "resolution_mm3": INTERFERENCE_RESOLUTION,
-                "volume_mm3": vols,
-            }
-            if vols["circular_spline"] >= INTERFERENCE_RESOLUTION:  # contact or interference?
-                checks["interference"]["sector_teeth"] = CLEARANCE_TEETH
-                checks["interference"]["sector_common_mm3"] = sector_common(
-                    result, phi_h, outer_radius
-                )
-            checks["interference"]["seconds"] = time.perf_counter() - t0
-        if messages is not None:
-            while relay is not None and relay.is_alive():
-                relay.join(timeout=1.0)
-                if relay.is_alive() and child is not None and not child.is_alive():
-                    relay.join(timeout=5.0)  # the last messages still in the pipe
-                    if relay.is_alive():
-                        raise CadError("the CAD worker process died")
-            if not final:
-                raise CadError("the CAD worker process died")
-            status, side = final[0]
-            child.join()  # type: ignore[union-attr]
-            if status != "ok":
-                raise CadError(side)
+        args = (labels, result, opts, tmp)
+        outcome: dict[str, Any] = {}
+        if jobs <= 1:
+            order = [*[t for t in after if not after[t]], *[t for t in after if after[t]]]
+            for task in order:
+                outcome[task] = _run_task(task, labels, result, opts, tmp, say)
         else:
-            side = _side_job(side_parts, result, opts, tmp, _Say(say))
-        report["parts"].update(side["parts"])
-        report["parts"] = {n: report["parts"][n] for n, _ in plan}
-        if side["clearance"] is not None:
-            checks["section_clearance"] = side["clearance"]
+            outcome = _run_parallel(after, args, min(jobs, len(after)), say, workers)
+        for name, _ in plan:
+            report["parts"][name] = outcome[name]
+        checks: dict[str, Any] = {}
+        if "interference" in outcome:
+            checks["interference"] = outcome["interference"]
+        if "clearance" in outcome:
+            checks["section_clearance"] = outcome["clearance"]
         if checks:
             report["checks"] = checks
         (tmp / "cad_checks.json").write_text(json.dumps(report, indent=2), encoding="utf-8")
@@ -369,30 +411,56 @@ def run_cad(
     except OSError as exc:
         raise CadError(f"writing CAD files to {out_dir} failed: {exc}") from None
     finally:
-        if child is not None and child.is_alive():
-            child.terminate()
-            child.join()
-        if relay is not None and relay.is_alive():
-            messages.put(("stopped", None))  # let the relay thread end
+        for w in workers:
+            if w.is_alive():
+                w.terminate()
+            w.join()
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def _relay(messages: Any, say: Callable[[str], None], final: list[Any]) -> None:
-    """Thread: report the second process's steps as they come; keep its final message."""
-    while True:
-        msg = messages.get()
-        if isinstance(msg, tuple):
-            final.append(msg)
-            return
-        say(msg)
-
-
-class _Say:
-    """A queue-like adapter: ``put(what)`` reports a step (the in-process side job)."""
-
-    def __init__(self, say: Callable[[str], None]) -> None:
-        self.say = say
-
-    def put(self, what: str) -> None:
-        """Report one step."""
-        self.say(what)
+def _run_parallel(
+    after: dict[str, set[str]],
+    args: tuple,
+    count: int,
+    say: Callable[[str], None],
+    workers: list[Any],
+) -> dict[str, Any]:
+    """Run the tasks ``after`` (task -> the tasks it waits for) on ``count`` forked workers
+    (appended to ``workers``; the caller ends them); their results by task.  This process only
+    hands out the tasks (the ready ones in their order, the others as their inputs are done)
+    and relays the workers' progress."""
+    ctx = multiprocessing.get_context("fork")
+    tasks: Any = ctx.Queue()
+    results: Any = ctx.Queue()
+    for _ in range(count):  # forked before this process starts a queue's feeder thread
+        w = ctx.Process(target=_worker, args=(tasks, results, args), daemon=True)
+        w.start()
+        workers.append(w)
+    waiting = {t: set(d) for t, d in after.items() if d}
+    for t, d in after.items():
+        if not d:
+            tasks.put(t)
+    out: dict[str, Any] = {}
+    while len(out) < len(after):
+        try:
+            msg = results.get(timeout=1.0)
+        except queue.Empty:
+            if not all(w.is_alive() for w in workers):
+                raise CadError("a CAD worker process died") from None
+            continue
+        if msg[0] == "msg":
+            say(msg[1])
+        elif msg[0] == "error":
+            raise CadError(msg[2])
+        else:
+            out[msg[1]] = msg[2]
+            for t in list(waiting):
+                waiting[t].discard(msg[1])
+                if not waiting[t]:
+                    del waiting[t]
+                    tasks.put(t)
+    for _ in workers:
+        tasks.put(None)
+    for w in workers:  # all results are in: the workers are only leaving
+        w.join(timeout=10.0)
+    return out

@@ -158,12 +158,15 @@ def _revolved_body(c: CupShape):
     return rev.Shape()
 
 
-def build_flexspline_cup(result: DesignResult, sampling: SamplingParams = DEFAULT_SAMPLING) -> Part:
+def build_flexspline_cup(
+    result: DesignResult, sampling: SamplingParams = DEFAULT_SAMPLING, with_volume: bool = False
+) -> Part:
     """The undeformed flexspline cup (see the module docstring) as one solid ``flexspline_cup``.
 
     The tooth of section k is the design's FS tooth of that section (its profile shift x1_k
     for ``cup.compensation = "flexspline_shift"``), tooth 0 centred on +y.  The volume estimate
-    is :func:`cup_volume` on the numpy polygon areas of the tooth rings."""
+    is :func:`cup_volume` on the numpy polygon areas of the tooth rings.  ``with_volume``: also
+    the OCC volume (``Part.volume``), the solid oriented by its sign (the same solid)."""
     c = cup_shape(result)
     geoms = fs_geometries(result)[::-1]  # increasing z: section N first
     zs = np.array([s.axial_position for s in result.sections[::-1]])
@@ -196,7 +199,8 @@ def build_flexspline_cup(result: DesignResult, sampling: SamplingParams = DEFAUL
             inner_ccw=True,
         ),
     ]
-    shape = occ.sew_solid(shapes)
+    shape = occ.sew_solid(shapes, orient=not with_volume)
+    vol = occ.orient_by_volume(shape) if with_volume else None
     areas = np.array([loop_area(lp) for lp in loops])
     estimate = cup_volume(c, areas[0] if same else areas, None if same else zs)
     return Part(
@@ -208,6 +212,7 @@ def build_flexspline_cup(result: DesignResult, sampling: SamplingParams = DEFAUL
         None,
         {"cup": c, "x1": [g.x1 for g in geoms]},
         estimate=estimate,
+        volume=vol,
     )
 
 

@@ -58,6 +58,7 @@ __all__ = [
     "loft_shell",
     "planar_face",
     "sew_solid",
+    "orient_by_volume",
     "volume",
     "bbox",
     "is_valid",
@@ -190,8 +191,11 @@ def planar_face(
     return fix.Face()
 
 
-def sew_solid(shapes: Sequence[TopoDS_Shape], tolerance: float = 1e-5) -> TopoDS_Shape:
-    """Sew faces/shells into one closed shell and make an outward-oriented solid.
+def sew_solid(
+    shapes: Sequence[TopoDS_Shape], tolerance: float = 1e-5, orient: bool = True
+) -> TopoDS_Shape:
+    """Sew faces/shells into one closed shell and make a solid, outward-oriented unless
+    ``orient`` is False (then :func:`orient_by_volume` must orient it).
 
     The loft and its caps share the section wires' edges, so neither the analysis of
     degenerated shapes nor the cutting of edges is needed (both off: half the time of a
@@ -212,8 +216,23 @@ def sew_solid(shapes: Sequence[TopoDS_Shape], tolerance: float = 1e-5) -> TopoDS
         raise CadError(f"sewn shell has {sew.NbFreeEdges()} free edges: not closed")
     mk = BRepBuilderAPI_MakeSolid(shells[0])
     solid = mk.Solid()
-    BRepLib.OrientClosedSolid_s(solid)
+    if orient:
+        BRepLib.OrientClosedSolid_s(solid)
     return solid
+
+
+def orient_by_volume(solid: TopoDS_Shape) -> float:
+    """Orient a closed ``solid`` outward in place by the sign of its :func:`volume` and return
+    the volume (mm^3, > 0 when the shell is closed).
+
+    The same orientation as ``BRepLib::OrientClosedSolid`` (which classifies a point at
+    infinity: 0.1-0.26 s on a 200-tooth part) for the price of the volume a checked part needs
+    anyway: the volume of the reversed solid is exactly the negated one (same integration)."""
+    v = volume(solid)
+    if v < 0:
+        solid.Reverse()
+        v = -v
+    return v
 
 
 def volume(shape: TopoDS_Shape, tolerance: float = VOLUME_TOLERANCE) -> float:

@@ -396,20 +396,39 @@ def _sample_count(e: EdgeSpec, per_edge: int) -> int:
     return max(per_edge, int(length / _MAX_CHORD) + 2)
 
 
+def _sample_counts(edges: Sequence[EdgeSpec], per_edge: int) -> list[int]:
+    """:func:`_sample_count` of every edge, the edges of one kind and point count at once
+    (the same float operations row by row: equal counts, tested)."""
+    counts = [0] * len(edges)
+    same: dict[tuple[str, int], list[int]] = {}
+    for i, e in enumerate(edges):
+        same.setdefault((e.kind, len(e.points)), []).append(i)
+    for idx in same.values():
+        pts = np.stack([np.asarray(edges[i].points, dtype=float) for i in idx])  # (k, n, 2)
+        d = np.diff(pts, axis=1)
+        length = np.sum(np.hypot(d[..., 0], d[..., 1]), axis=-1)
+        m = np.maximum(per_edge, (length / _MAX_CHORD).astype(int) + 2)
+        for i, c in zip(idx, m.tolist(), strict=True):
+            counts[i] = c
+    return counts
+
+
 def loop_points(edges: Sequence[EdgeSpec], per_edge: int = 64) -> FloatArray:
     """Dense polygon ``(n, 2)`` of a loop (each edge sampled independently of OCC).
 
     The (not-a-knot) spline edges with the same number of points and samples are fitted as one
     multi-column :class:`~scipy.interpolate.CubicSpline` (the same spline per edge, one banded
-    solve for all of them instead of one spline object per edge)."""
+    solve for all of them instead of one spline object per edge); the sample counts of the
+    edges of one kind and point count are computed at once (:func:`_sample_counts`)."""
     parts: list[FloatArray | None] = [None] * len(edges)
     groups: dict[tuple[int, int], list[int]] = {}
     arcs: dict[int, list[int]] = {}
+    counts = _sample_counts(edges, per_edge)
     for i, e in enumerate(edges):
         if e.kind == "spline":
-            groups.setdefault((len(e.points), _sample_count(e, per_edge)), []).append(i)
+            groups.setdefault((len(e.points), counts[i]), []).append(i)
         elif e.kind == "arc":
-            arcs.setdefault(_sample_count(e, per_edge), []).append(i)
+            arcs.setdefault(counts[i], []).append(i)
         else:
             parts[i] = _sample_edge(e, per_edge)
     for m, idx in arcs.items():  # the arcs with m samples at once (as _sample_edge does each)
@@ -437,20 +456,26 @@ def loop_points(edges: Sequence[EdgeSpec], per_edge: int = 64) -> FloatArray:
     )
 
 
+def _shoelace2(p: FloatArray) -> float:
+    """Twice the signed area (mm^2) of the closed polygon ``p`` ``(n, 2)``: the pairwise sum
+    of the cross products of consecutive points.  Not two BLAS dot products: their difference
+    cancels (each is ~ n r^2 / 4pi), which left the area of a 120 000-point ring 3e-11 off
+    (and dependent on the BLAS thread count), this sum 5e-15; and OpenBLAS's threads, woken
+    for every long dot product, spin against the other CAD process on a busy machine."""
+    x, y = p[:, 0], p[:, 1]
+    return float(np.sum(x * np.roll(y, -1) - y * np.roll(x, -1)))
+
+
 def loop_area(edges: Sequence[EdgeSpec], per_edge: int = 64) -> float:
     """Unsigned shoelace area (mm^2) of the polygon of a loop."""
-    p = loop_points(edges, per_edge)
-    x, y = p[:, 0], p[:, 1]
-    return float(abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))) / 2)
+    return abs(_shoelace2(loop_points(edges, per_edge))) / 2
 
 
 def loop_is_ccw(edges: Sequence[EdgeSpec]) -> bool:
     """True if the loop runs counter-clockwise seen from +z (positive shoelace area of the
     polygon through all its edge points; the arcs' three points keep the sense of a simple
     loop)."""
-    p = np.vstack([e.points for e in edges])
-    x, y = p[:, 0], p[:, 1]
-    return bool(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)) > 0)
+    return _shoelace2(np.vstack([e.points for e in edges])) > 0
 
 
 def ruled_profile_points(

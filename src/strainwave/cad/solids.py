@@ -94,6 +94,9 @@ class Part:
     solid_count: int = 1
     #: a closed-form volume estimate (mm^3) that replaces the section integration (the cup)
     estimate: float | None = None
+    #: the OCC volume (mm^3, :func:`occ.volume`) when the builder computed it to orient the
+    #: solid (``with_volume=True``); :func:`checks.check_solid` then uses it
+    volume: float | None = None
 
 
 def _for_profile(geom, sampling: SamplingParams) -> SamplingParams:
@@ -146,6 +149,20 @@ def _faces_from_loops(
     inner_is_hole_of: str,
 ) -> object:
     """Loft ``loops`` (and the optional second loop family), add caps, sew."""
+    return _solid_and_volume(loops, zs, ruled, inner, inner_ruled, inner_is_hole_of)[0]
+
+
+def _solid_and_volume(
+    loops: Sequence[list[EdgeSpec]],
+    zs: Sequence[float],
+    ruled: bool,
+    inner: Sequence[list[EdgeSpec]] | None,
+    inner_ruled: bool,
+    inner_is_hole_of: str,
+    with_volume: bool = False,
+) -> tuple[object, float | None]:
+    """:func:`_faces_from_loops`; the solid and, with ``with_volume``, its OCC volume (the
+    solid then oriented by its sign, :func:`occ.orient_by_volume`)."""
     wires = [occ.wire(lp, z) for lp, z in zip(loops, zs, strict=True)]
     shapes = [occ.loft_shell(wires, ruled)]
     ccw = [loop_is_ccw(loops[k]) for k in (0, -1)]
@@ -165,7 +182,10 @@ def _faces_from_loops(
     else:
         for n, k in enumerate((0, -1)):
             shapes.append(occ.planar_face(wires[k], z=zs[k], outer_ccw=ccw[n]))
-    return occ.sew_solid(shapes)
+    if not with_volume:
+        return occ.sew_solid(shapes), None
+    solid = occ.sew_solid(shapes, orient=False)
+    return solid, occ.orient_by_volume(solid)
 
 
 def _cs_profiles(
@@ -192,6 +212,7 @@ def build_circular_spline(
     outer_radius: float | None = None,
     wg_angle: float = 0.0,
     sampling: SamplingParams = DEFAULT_SAMPLING,
+    with_volume: bool = False,
 ) -> Part:
     """The circular spline solid.
 
@@ -202,6 +223,8 @@ def build_circular_spline(
     teeth : None for all z2 spaces, or K spaces centred on the WG major axis at ``wg_angle``.
     outer_radius : blank outer radius (mm); default :func:`default_outer_radius`.
     wg_angle : rad, only used to place the ``teeth`` sector.
+    with_volume : also compute the OCC volume (``Part.volume``) and orient the solid by its
+        sign instead of classifying a point (the same solid; cheaper when the volume is needed).
     """
     model = CircularSplineModel(model)
     geom = result.geometry
@@ -214,10 +237,10 @@ def build_circular_spline(
     loops = [cs_loop(p, geom.z2, spaces, ro, sampling) for p in profiles]
     if spaces is None:
         outer = [cs_outer_loop(ro) for _ in zs]
-        shape = _faces_from_loops(loops, zs, ruled, outer, True, "inner")
+        shape, vol = _solid_and_volume(loops, zs, ruled, outer, True, "inner", with_volume)
         areas = np.array([math.pi * ro**2 - loop_area(lp) for lp in loops])
     else:
-        shape = _faces_from_loops(loops, zs, ruled, None, True, "")
+        shape, vol = _solid_and_volume(loops, zs, ruled, None, True, "", with_volume)
         areas = np.array([loop_area(lp) for lp in loops])
     mid = None
     if ruled:
@@ -235,6 +258,7 @@ def build_circular_spline(
         ruled,
         mid,
         {"outer_radius": ro, "spaces": spaces},
+        volume=vol,
     )
 
 
@@ -250,6 +274,7 @@ def build_flexspline(
     teeth: int | None = None,
     extra_rotation: float = 0.0,
     sampling: SamplingParams = DEFAULT_SAMPLING,
+    with_volume: bool = False,
 ) -> Part:
     """The deformed flexspline tooth ring at WG angle ``wg_angle`` (rad).
 
@@ -260,7 +285,8 @@ def build_flexspline(
     (:func:`strainwave.kinematics.motion.tooth_to_cs`); the rim runs down to the bore, which is
     the deformed neutral curve offset inward by ``rf1 - r_m`` (the neutral curve is the middle of
     the rim).  ``extra_rotation`` (rad) turns the finished FS about the axis (interference
-    tests).  ``teeth``: K teeth centred on the major axis instead of all z1.
+    tests).  ``teeth``: K teeth centred on the major axis instead of all z1.  ``with_volume``:
+    as for :func:`build_circular_spline`.
     """
     geom = result.geometry
     curves, zs = _section_curves(result)
@@ -275,13 +301,14 @@ def build_flexspline(
     ]
     if tooth_idx is None:
         bores = [bore_loop(geom, c, wg_angle, sampling) for c in curves]
-        shape = _faces_from_loops(loops, zs, False, bores, False, "outer")
+        shape, vol = _solid_and_volume(loops, zs, False, bores, False, "outer", with_volume)
         areas = np.array([loop_area(lp) - loop_area(b) for lp, b in zip(loops, bores, strict=True)])
     else:
-        shape = _faces_from_loops(loops, zs, False, None, False, "")
+        shape, vol = _solid_and_volume(loops, zs, False, None, False, "", with_volume)
         areas = np.array([loop_area(lp) for lp in loops])
     if extra_rotation:
         shape = occ.rotate_z(shape, extra_rotation)
+        vol = None  # the check computes the volume of the turned solid
     return Part(
         "flexspline",
         shape,
@@ -290,6 +317,7 @@ def build_flexspline(
         False,
         None,
         {"teeth": tooth_idx, "wg_angle": wg_angle, "extra_rotation": extra_rotation},
+        volume=vol,
     )
 
 
@@ -345,6 +373,7 @@ def build_wave_generator(
     wg_angle: float = 0.0,
     sampling: SamplingParams = DEFAULT_SAMPLING,
     roller_radius: float | None = None,
+    with_volume: bool = False,
 ) -> Part:
     """The wave generator at WG angle ``wg_angle`` (rad), following ``wave_generator.shape``.
 
@@ -363,6 +392,8 @@ def build_wave_generator(
     * every other shape: a cam whose surface is the deformed FS bore in every section (the
       bearing between cam and FS is not modelled); ``elliptical_cam``: the cam itself, the bore
       offset inward by ``wave_generator.bearing_thickness``.
+
+    ``with_volume``: as for :func:`build_circular_spline` (the cam; the cylinders are not sewn).
     """
     geom = result.geometry
     wg = result.params.wave_generator
@@ -412,7 +443,7 @@ def build_wave_generator(
         )
     inset = wg.bearing_thickness if wg.shape is WaveGeneratorShape.ELLIPTICAL_CAM else 0.0
     loops = [bore_loop(geom, c, wg_angle, sampling, inset) for c in curves]
-    shape = _faces_from_loops(loops, zs, False, None, False, "")
+    shape, vol = _solid_and_volume(loops, zs, False, None, False, "", with_volume)
     areas = np.array([loop_area(lp) for lp in loops])
     return Part(
         "wave_generator",
@@ -422,6 +453,7 @@ def build_wave_generator(
         False,
         None,
         {"kind": "cam", "wg_angle": wg_angle, "inset": inset},
+        volume=vol,
     )
 
 
