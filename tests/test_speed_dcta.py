@@ -128,6 +128,12 @@ def test_profile_shared_derivative_is_keyed_on_the_array_and_side(profile_calls)
         assert np.array_equal(prof.normal_factor(r, side), ref.normal_factor(r, side))
     # a scalar radius and a list
     assert np.array_equal(prof.half_angle(25.5, 1), ref.half_angle(25.5, 1))
+    for side in (1, -1):
+        got, want = prof.normal_factor(25.5, side), ref.normal_factor(25.5, side)
+        assert got == want and type(got) is type(want)
+        prof.half_angle(np.array(25.5), side)
+        got, want = prof.normal_factor(np.array(25.5), side), ref.normal_factor(25.5, side)
+        assert got == want and type(got) is type(want)
     assert np.array_equal(prof.normal_factor([25.5, 25.6], -1), ref.normal_factor([25.5, 25.6], -1))
     # a profile that has evaluated pickles without its kept arrays and evaluates the same
     prof.half_angle(r, 1)

@@ -216,8 +216,13 @@ class SweptFlank:
         for _ in range(3):
             offs = np.linspace(-width, width, 21)
             cand = phi_best[reached][:, None] + offs[None, :]  # (k, 21)
+            # radii sharing their best position share its candidates: place each once
+            centre, at = np.unique(phi_best[reached], return_inverse=True)
             zz, kz = self._at_pairs(
-                cand.ravel(), np.repeat(rr, offs.size), np.repeat(k_best, offs.size)
+                cand.ravel(),
+                np.repeat(rr, offs.size),
+                np.repeat(k_best, offs.size),
+                (centre[:, None] + offs[None, :], (at[:, None] * offs.size + np.arange(offs.size))),
             )
             zz, kz = zz.reshape(cand.shape), kz.reshape(cand.shape)
             k = np.argmax(zz, axis=1)
@@ -257,22 +262,31 @@ class SweptFlank:
         live = np.nonzero(last > first)[0]
         if live.size == 0:
             return out
-        k_lo = self._bracket(live, radii[first[live]])
-        k_hi = np.minimum(self._bracket(live, radii[last[live] - 1]) + 2, m)
+        # the columns each position needs: from the bracket of its lowest radius to the sample
+        # above its highest (one bisection for both ends)
+        k = self._bracket(
+            np.concatenate([live, live]),
+            np.concatenate([radii[first[live]], radii[last[live] - 1]]),
+        )
+        k_lo, k_hi = k[: live.size], np.minimum(k[live.size :] + 2, m)
         blocks = live // self._step
-        starts = np.nonzero(np.diff(blocks, prepend=-1))[0]
-        ends = np.append(starts[1:], live.size)
+        starts = np.nonzero(np.diff(blocks, prepend=-1))[0].tolist()
+        ends = [*starts[1:], live.size]
+        rows, lows, highs = live.tolist(), first[live].tolist(), last[live].tolist()
         for u, v in zip(starts, ends, strict=True):
-            q = int(blocks[u])
-            c0, r, zeta = self._block(q, int(k_lo[u:v].min()), int(k_hi[u:v].max()))
+            q = rows[u] // self._step
+            _, r, zeta = self._block(q, int(k_lo[u:v].min()), int(k_hi[u:v].max()))
             a = q * self._step
-            for i in live[u:v]:
-                lo, hi = first[i], last[i]
+            for i, lo, hi in zip(rows[u:v], lows[u:v], highs[u:v], strict=True):
                 out[lo:hi, i] = _interp(radii[lo:hi], r[i - a], zeta[i - a], None, None)
         return out
 
     def _at_pairs(
-        self, phi: FloatArray, radii: FloatArray, guess: np.ndarray | None = None
+        self,
+        phi: FloatArray,
+        radii: FloatArray,
+        guess: np.ndarray | None = None,
+        distinct: tuple[FloatArray, np.ndarray] | None = None,
     ) -> tuple[FloatArray, np.ndarray]:
         """Angle of the flank at ``radii[i]`` for position ``phi[i]`` (-inf: not reached), and
         the bracketing flank sample of each pair (-1: not reached).
@@ -286,9 +300,15 @@ class SweptFlank:
         sample (is the radius reached?), a bisection on the sample index, and np.interp's end
         case ``R == r[-1]``.  Both interpolate with the formula of ``np.interp`` (numpy's
         ``arr_interp``) on the same numbers as placing the flank whole.  The positions lie
-        within one grid step of the checked ones.
+        within one grid step of the checked ones.  ``distinct``: ``(positions, index)`` with
+        ``positions.ravel()[index.ravel()]`` equal to ``phi`` (bit for bit), to place each
+        distinct position once.
         """
-        bx, by, c, s, shift = self._placement(phi)
+        if distinct is None:
+            bx, by, c, s, shift = self._placement(phi)
+        else:
+            at = distinct[1].ravel()
+            bx, by, c, s, shift = (v[at] for v in self._placement(distinct[0].ravel()))
         px, py = self._px, self._py
         m = px.size
 
@@ -506,4 +526,11 @@ class ConjugateProfile:
             last.entry = None
         else:
             d = np.asarray(self._derivative(side)(r))
-        return r / np.sqrt(1.0 + (r * d) ** 2)
+        if r.ndim == 0:
+            return r / np.sqrt(1.0 + (r * d) ** 2)
+        # r / sqrt(1 + (r d)^2), the same operations in place
+        out = np.multiply(r, d)
+        np.square(out, out=out)
+        out += 1.0
+        np.sqrt(out, out=out)
+        return np.divide(r, out, out=out)
