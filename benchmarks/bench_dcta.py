@@ -10,7 +10,10 @@ new boundary is checked bit for bit against it.  Wall and process CPU times are 
     .venv/bin/python benchmarks/bench_dcta.py [runs]
 
 Measured on the 2-core development machine (shared, load average 3-9) at the start of issue 11:
-design 11-26 s wall; 2 sections with analysis.flank_samples = 24: 23 s, = 40: 31 s.
+design 11-26 s wall; 2 sections with analysis.flank_samples = 24: 23 s, = 40: 31 s.  Before the
+"DCTA design <= 1 s" work the design took a median 1.69 s on the idle machine (cProfile: the
+PCHIP profile evaluated twice per backlash block, every flank sample placed for the swept
+boundary, every refinement pair bisected); see :data:`BEFORE_1S` for the figures beside it.
 """
 
 from __future__ import annotations
@@ -29,6 +32,10 @@ from strainwave.conjugate.swept import SweptFlank
 
 TARGET_S = 1.0
 BEFORE = "11-26 s (fuzzed: 2 sections, flank_samples 24 -> 23 s, 40 -> 31 s)"
+BEFORE_1S = (
+    "1.69 s median on the idle machine; on the shared machine (load 2.5-3) 2.05 s wall, "
+    "design / reference 24.4, dcta / seed 5.9-6.6"
+)
 
 
 def reference_swept_flank(curve, flank, z1, z2, radii, phi, flank_samples=600):
@@ -119,11 +126,16 @@ def main() -> int:
     seed = load_preset("seed-L80")
     design(seed)
     sw_, sc_, _ = timed(lambda: design(seed), runs)
-    rw, rc, ref = timed(lambda: reference_swept_flank(curve, flank, z1, z2, radii, live), 3)
+    rw, rc, ref = timed(
+        lambda: reference_swept_flank(curve, flank, z1, z2, radii, live), max(3, runs)
+    )
     new = SweptFlank(curve, flank, z1, z2, live).boundary(radii)
     same = np.array_equal(new[0], ref[0]) and np.array_equal(new[1], ref[1])
     print("dcta-100-102 design (5 sections, conjugate CS, both flanks, planar comparison)")
-    print(f"  design():  median wall {w:6.3f} s, CPU {c:6.3f} s over {runs} runs (target <= 1 s)")
+    print(
+        f"  design():  median wall {w:6.3f} s, CPU {c:6.3f} s over {runs} runs "
+        f"(target <= {TARGET_S:g} s on the idle machine: {'met' if w <= TARGET_S else 'NOT met'})"
+    )
     print(
         f"  reference (one flank, 60 radii, pre-issue-11 swept boundary): wall {rw:6.3f} s, "
         f"CPU {rc:6.3f} s; design / reference = {w / rw:4.2f} (wall), {c / rc:4.2f} (CPU)"
@@ -141,6 +153,7 @@ def main() -> int:
             f"CPU {vc:6.3f} s"
         )
     print(f"  before issue 11: {BEFORE}")
+    print(f"  before the <= 1 s work: {BEFORE_1S}")
     return 0 if same else 1
 
 

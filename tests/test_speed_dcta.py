@@ -109,8 +109,11 @@ def test_profile_bit_for_bit_against_separate_spline_evaluations(profile_calls):
     assert {m for _, m, *_ in profile_calls} == {"half_angle", "normal_factor"}
 
 
-def test_profile_shared_derivative_is_keyed_on_the_array_and_side(profile_calls):
-    """The derivative kept by half_angle serves only the same array object and side, once."""
+def test_profile_kept_evaluation_is_keyed_on_the_array_and_side(profile_calls):
+    """The evaluation kept by half_angle serves only the same (live) array object and side,
+    and is dropped with that array."""
+    import gc
+
     prof = next(p for p, m, r, *_ in profile_calls if m == "normal_factor" and r.ndim == 2)
     ref = ReferenceConjugateProfile(prof)
     rng = np.random.default_rng(3)
@@ -118,14 +121,16 @@ def test_profile_shared_derivative_is_keyed_on_the_array_and_side(profile_calls)
     other = r[::-1].copy()
     for side in (1, -1):
         prof.half_angle(r, side)
-        # another array (equal or not), another side: not the kept derivative
+        # another array (equal or not), another side: not the kept values
         assert np.array_equal(prof.normal_factor(other, side), ref.normal_factor(other, side))
+        assert np.array_equal(prof.half_angle(r[::-1], side), ref.half_angle(other, side))
         prof.half_angle(r, side)
         assert np.array_equal(prof.normal_factor(r, -side), ref.normal_factor(r, -side))
-        prof.half_angle(r, side)
-        assert np.array_equal(prof.normal_factor(r, side), ref.normal_factor(r, side))
-        assert prof._last.entry is None  # used once
-        assert np.array_equal(prof.normal_factor(r, side), ref.normal_factor(r, side))
+        # the same array and side, several times (the planar profile being the section's own)
+        for _ in range(2):
+            assert np.array_equal(prof.half_angle(r, side), ref.half_angle(r, side))
+            assert np.array_equal(prof.normal_factor(r, side), ref.normal_factor(r, side))
+        assert prof._last.get(r, side) is not None
     # a scalar radius and a list
     assert np.array_equal(prof.half_angle(25.5, 1), ref.half_angle(25.5, 1))
     for side in (1, -1):
@@ -135,11 +140,15 @@ def test_profile_shared_derivative_is_keyed_on_the_array_and_side(profile_calls)
         got, want = prof.normal_factor(np.array(25.5), side), ref.normal_factor(25.5, side)
         assert got == want and type(got) is type(want)
     assert np.array_equal(prof.normal_factor([25.5, 25.6], -1), ref.normal_factor([25.5, 25.6], -1))
-    # a profile that has evaluated pickles without its kept arrays and evaluates the same
+    # the kept values go with their array; a profile that has evaluated pickles without them
     prof.half_angle(r, 1)
+    assert prof._last.entry is not None
     back = pickle.loads(pickle.dumps(prof))
     assert back._last.entry is None
     assert np.array_equal(back.normal_factor(r, 1), ref.normal_factor(r, 1))
+    del r
+    gc.collect()
+    assert prof._last.entry is None
 
 
 # --- the swept CS flank (conjugate/swept.py): every sample placed at construction ------------

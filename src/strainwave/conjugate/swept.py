@@ -10,6 +10,7 @@ FS reaches, the flank continues radially to the root circle.
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -403,19 +404,40 @@ class SweptFlank:
 
 
 class _LastEvaluation:
-    """The derivative column of a profile's last :meth:`ConjugateProfile.half_angle` call, for a
-    :meth:`ConjugateProfile.normal_factor` call on the same radius array (see there).
+    """The last :meth:`ConjugateProfile.half_angle` evaluation of a profile (``eta`` and
+    ``eta'`` at its radii), for further calls on the very same radius array (see
+    :meth:`ConjugateProfile.normal_factor`).
 
-    Holds ``(radius, side, derivative)`` as one tuple (replaced and read in one step, so that
-    two threads sharing a profile at worst miss the entry); pickles as an empty entry."""
+    The entry ``(weak reference to the radius array, side, values, token)`` is replaced and
+    read as one tuple (two threads sharing a profile at worst miss it) and dropped when that
+    array is freed (a finalizer; the profile keeps no block of radii alive).  Pickles as an
+    empty entry."""
 
     __slots__ = ("entry",)
 
     def __init__(self) -> None:
-        self.entry: tuple[FloatArray, int, FloatArray] | None = None
+        self.entry: tuple[weakref.ref[FloatArray], int, FloatArray, object] | None = None
 
     def __reduce__(self) -> tuple[type[_LastEvaluation], tuple[()]]:
         return (_LastEvaluation, ())
+
+    def get(self, radius: FloatArray, side: int) -> FloatArray | None:
+        """The kept ``(..., 2)`` values if they are those of this array object and side."""
+        entry = self.entry
+        if entry is not None and entry[1] == side and entry[0]() is radius:
+            return entry[2]
+        return None
+
+    def put(self, radius: FloatArray, side: int, values: FloatArray) -> None:
+        token = object()
+        self.entry = (weakref.ref(radius), side, values, token)
+        weakref.finalize(radius, _LastEvaluation._drop, self, token)
+
+    @staticmethod
+    def _drop(holder: _LastEvaluation, token: object) -> None:
+        entry = holder.entry
+        if entry is not None and entry[3] is token:
+            holder.entry = None
 
 
 @dataclass(frozen=True)
@@ -472,11 +494,13 @@ class ConjugateProfile:
     def half_angle(self, radius: FloatArray, side: int) -> FloatArray:
         """eta(R) of the flank on ``side`` (rad).
 
-        The flank's derivative at the same radii comes out of the same evaluation; it is kept
-        for a following :meth:`normal_factor` call on the same array (see there)."""
+        The flank's derivative at the same radii comes out of the same evaluation; both are
+        kept for further calls on the same array (see :meth:`normal_factor`)."""
         r = np.asarray(radius, dtype=float)
-        both = np.asarray(self._joint[0 if side > 0 else 1](r))
-        self._last.entry = (r, side, both[..., 1])
+        both = self._last.get(r, side)
+        if both is None:
+            both = np.asarray(self._joint[0 if side > 0 else 1](r))
+            self._last.put(r, side, both)
         return both[..., 0]
 
     @property
@@ -513,17 +537,16 @@ class ConjugateProfile:
         """Normal distance per unit angle at R: ``R / sqrt(1 + (R eta'(R))^2)`` (mm/rad).
 
         When ``radius`` is the very array object (float64) of the last :meth:`half_angle` call
-        on this profile, for the same ``side``, ``eta'`` is the derivative that call evaluated
-        (the backlash kernel asks for both on each block of radii); the entry is used once.  An
-        array changed in place between the two calls would get the derivative of its old
-        values: pass a new array (as the backlash kernel does), or call :meth:`normal_factor`
-        first.
+        on this profile, for the same ``side``, and still alive, ``eta'`` is the derivative that
+        call evaluated (the backlash kernel asks for both on each block of radii, twice when
+        the planar profile is the section's own); a repeated :meth:`half_angle` call on it
+        returns the kept ``eta`` likewise.  An array changed in place between such calls would
+        get the values of its old radii: pass a new array (as the backlash kernel does).
         """
         r = np.asarray(radius, dtype=float)
-        last, entry = self._last, self._last.entry
-        if entry is not None and entry[0] is r and entry[1] == side:
-            d = entry[2]
-            last.entry = None
+        both = self._last.get(r, side)
+        if both is not None:
+            d = both[..., 1]
         else:
             d = np.asarray(self._derivative(side)(r))
         if r.ndim == 0:
