@@ -35,7 +35,7 @@ def _median(fn, repeat: int) -> tuple[float, object]:
     return statistics.median(times), out
 
 
-def _command(repeat: int) -> int:
+def _command(repeat: int, t_ref: float | None = None) -> int:
     """Time ``strainwave cad --example seed-L80`` as a process: with its default checks and with
     ``--no-check``, median of ``repeat`` runs each, beside the numpy reference run in this
     process (the ratio is steadier than the seconds on a shared machine)."""
@@ -45,10 +45,12 @@ def _command(repeat: int) -> int:
     import subprocess
 
     repeat = max(repeat, 3)
-    t_ref, _ = _median(
-        lambda: np.linalg.eigvalsh(np.random.default_rng(0).random((600, 600)) + np.eye(600)),
-        repeat,
-    )
+    if t_ref is None:  # the full benchmark passes the one it measured first (after its OCC
+        # work the same eigvalsh took 2.7 s instead of 0.024 s in the same process)
+        t_ref, _ = _median(
+            lambda: np.linalg.eigvalsh(np.random.default_rng(0).random((600, 600)) + np.eye(600)),
+            repeat,
+        )
     base = [sys.executable, "-m", "strainwave", "cad", "--example", "seed-L80"]
     rows = []
     steps = ""
@@ -198,7 +200,7 @@ def main() -> int:
     print(f"  section-5 clearance vs core backlash, right flank: max |diff| = {agree * 1e3:.3f} um")
     print(f"  CS volume {occ.volume(cs.shape):.3f} mm^3, FS volume {occ.volume(fs.shape):.3f} mm^3")
     print()
-    return _command(args.repeat)
+    return _command(args.repeat, t_ref)
 
 
 if __name__ == "__main__":

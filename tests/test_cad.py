@@ -486,3 +486,24 @@ def test_run_cad_in_workers_is_the_run_in_one_process(l80, tmp_path):
             for d in (x, y):
                 d["checks"]["interference"].pop("seconds")
         assert x == y, a.name
+
+
+def test_run_cad_reports_a_dead_worker_and_leaves_nothing(l80, tmp_path, monkeypatch):
+    """A worker process that dies (here: exits in the middle of the WG) is a CadError of the
+    run, the other workers are ended and the output directory stays empty."""
+    import os
+
+    from strainwave.cad import command
+
+    make = command._make_part
+
+    def dying(name, *a, **k):
+        if name == "wave_generator":
+            os._exit(3)
+        return make(name, *a, **k)
+
+    monkeypatch.setattr(command, "_make_part", dying)
+    p, r = l80
+    with pytest.raises(CadError, match="worker process died"):
+        run_cad(p, r, tmp_path / "out", teeth=3, jobs=2)
+    assert list((tmp_path / "out").iterdir()) == []
