@@ -131,6 +131,11 @@ def test_profile_kept_evaluation_is_keyed_on_the_array_and_side(profile_calls):
             assert np.array_equal(prof.half_angle(r, side), ref.half_angle(r, side))
             assert np.array_equal(prof.normal_factor(r, side), ref.normal_factor(r, side))
         assert prof._last.get(r, side) is not None
+    # 2-D arrays are evaluated column by column: views, and other dimensions
+    for arr in (r[:, ::3], r.T, r[2:5], r.reshape(7, 5, 10), r[0]):
+        for side in (1, -1):
+            assert np.array_equal(prof.half_angle(arr, side), ref.half_angle(arr, side))
+            assert np.array_equal(prof.normal_factor(arr, side), ref.normal_factor(arr, side))
     # a scalar radius and a list
     assert np.array_equal(prof.half_angle(25.5, 1), ref.half_angle(25.5, 1))
     for side in (1, -1):
@@ -146,7 +151,7 @@ def test_profile_kept_evaluation_is_keyed_on_the_array_and_side(profile_calls):
     back = pickle.loads(pickle.dumps(prof))
     assert back._last.entry is None
     assert np.array_equal(back.normal_factor(r, 1), ref.normal_factor(r, 1))
-    del r
+    del r, arr, other  # (views keep their base alive)
     gc.collect()
     assert prof._last.entry is None
 

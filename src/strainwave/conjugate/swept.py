@@ -499,7 +499,14 @@ class ConjugateProfile:
         r = np.asarray(radius, dtype=float)
         both = self._last.get(r, side)
         if both is None:
-            both = np.asarray(self._joint[0 if side > 0 else 1](r))
+            spline = self._joint[0 if side > 0 else 1]
+            if r.ndim == 2:
+                # column by column: neighbouring rows of a backlash block (neighbouring
+                # positions) hold nearly the same radii, so scipy's interval search mostly
+                # finds the previous point's interval again (the same values, 10 % sooner)
+                both = np.asarray(spline(r.T)).transpose(1, 0, 2)
+            else:
+                both = np.asarray(spline(r))
             self._last.put(r, side, both)
         return both[..., 0]
 
