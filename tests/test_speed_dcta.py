@@ -371,7 +371,9 @@ def test_swept_boundary_bit_for_bit_against_placing_every_sample(swept_calls):
         # windows grow from the first call's to every column
         fresh = SweptFlank(*args)
         band = calls[0][0]
-        wide = np.concatenate([band[::7], [band[3], band[3]], np.linspace(24.0, 26.5, 31)])
+        wide = np.concatenate(
+            [band[::7], [band[3], band[3], np.nan, np.inf], np.linspace(24.0, 26.5, 31)]
+        )
         np.random.default_rng(5).shuffle(wide)
         for radii in (band[40:60], wide):
             got, want = fresh.boundary(radii), ref.boundary(radii)

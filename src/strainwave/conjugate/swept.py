@@ -193,6 +193,11 @@ class SweptFlank:
     def boundary(self, radii: FloatArray) -> tuple[FloatArray, FloatArray]:
         """``(eta, reached)`` at ``radii`` (see :func:`swept_flank`)."""
         radii = np.asarray(radii, dtype=float)
+        if np.isnan(radii).any():  # a NaN radius is reached by no flank
+            eta, reached = np.full(radii.shape, -np.inf), np.zeros(radii.shape, dtype=bool)
+            ok = ~np.isnan(radii)
+            eta[ok], reached[ok] = self.boundary(radii[ok])
+            return eta, reached
         if radii.size > 1 and not np.all(radii[1:] >= radii[:-1]):
             # each radius's value depends on that radius alone: sort, and put back in order
             order = np.argsort(radii, kind="stable")
