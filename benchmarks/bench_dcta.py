@@ -14,6 +14,10 @@ design 11-26 s wall; 2 sections with analysis.flank_samples = 24: 23 s, = 40: 31
 "DCTA design <= 1 s" work the design took a median 1.69 s on the idle machine (cProfile: the
 PCHIP profile evaluated twice per backlash block, every flank sample placed for the swept
 boundary, every refinement pair bisected); see :data:`BEFORE_1S` for the figures beside it.
+After it (shared machine, load 1.5-2.5): design 1.14-1.21 s where the files before it took
+1.52-1.66 s in the same conditions, design / reference 14.7-16.3 (before 19-21): the 1 s target
+is not met; what is left is the spline evaluation in the backlash blocks (scipy, ~0.2 s), the
+placed samples and per-position np.interp of the swept boundary (~0.35 s) and the envelopes.
 """
 
 from __future__ import annotations
