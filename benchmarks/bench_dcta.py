@@ -127,6 +127,8 @@ def main() -> int:
     curve, flank, z1, z2, live = seen[4]  # section 3, right flank
     radii = np.linspace(50.2, 51.4, 60)
     w, c, r = timed(lambda: design(p), runs)
+    # the design as issue 11 timed it: no kinematics spread (issue 16 added it later)
+    qw, qc, _ = timed(lambda: design(p, extras=False), runs)
     seed = load_preset("seed-L80")
     design(seed)
     sw_, sc_, _ = timed(lambda: design(seed), runs)
@@ -139,6 +141,10 @@ def main() -> int:
     print(
         f"  design():  median wall {w:6.3f} s, CPU {c:6.3f} s over {runs} runs "
         f"(target <= {TARGET_S:g} s on the idle machine: {'met' if w <= TARGET_S else 'NOT met'})"
+    )
+    print(
+        f"  design(extras=False), as issue 11 timed it (no kinematics spread): median wall "
+        f"{qw:6.3f} s, CPU {qc:6.3f} s ({'met' if qw <= TARGET_S else 'NOT met'})"
     )
     print(
         f"  reference (one flank, 60 radii, pre-issue-11 swept boundary): wall {rw:6.3f} s, "
