@@ -359,3 +359,23 @@ def test_batched_fs_shift_and_kinematics_spread_equal_one_section_at_a_time():
     spreads = kinematics_spreads(p, w0s, pos, samp, profs, _TOL)
     for k, s in enumerate(secs):
         assert spreads[k] == kinematics_spread(p, s.w0, s.axial_position, samp, s.profile, _TOL)
+
+
+@pytest.mark.parametrize("name", ["seed-L80", "seed-L80-four-roller", "seed-L80-measured"])
+def test_length_integral_speed_equals_the_frame_derivative(name):
+    """The first-order curve's dP/dphi computed alone (for the inextensibility integral) is the
+    frame's d_point bit for bit, so the reported error is unchanged."""
+    from strainwave.kinematics.neutral_curve import FirstOrderCurve
+    from strainwave.kinematics.section import section_curve, section_deformations
+
+    p = load_preset(name)
+    pos, w0s = section_deformations(p)
+    curve = section_curve(p, w0s[0], _TOL, pos[0])
+    if not isinstance(curve, FirstOrderCurve):
+        pytest.skip(f"{name}: {type(curve).__name__}")
+    phi = np.linspace(-math.pi, math.pi, 20001)
+    assert np.array_equal(curve._d_point(phi), curve.frame(phi).d_point)
+    dp = curve.frame(phi).d_point
+    speed = np.hypot(dp[:, 0], dp[:, 1])
+    length = float(np.sum((speed[1:] + speed[:-1]) / 2.0 * np.diff(phi)))
+    assert curve.length_error() == length / (2 * math.pi * curve.neutral_radius) - 1.0

@@ -62,10 +62,14 @@ class NeutralCurve:
     def length_error(self, samples: int = 20001) -> float:
         """Relative error of the curve length against 2 pi r_m (inextensibility error)."""
         phi = np.linspace(-math.pi, math.pi, samples)
-        dp = self.frame(phi).d_point
+        dp = self._d_point(phi)
         speed = np.hypot(dp[:, 0], dp[:, 1])
         length = float(np.sum((speed[1:] + speed[:-1]) / 2.0 * np.diff(phi)))
         return length / (2 * math.pi * self.neutral_radius) - 1.0
+
+    def _d_point(self, phi: FloatArray) -> FloatArray:
+        """``frame(phi).d_point`` (a curve may compute it alone, with the same numbers)."""
+        return self.frame(phi).d_point
 
 
 def _polar_frame(
@@ -106,6 +110,20 @@ class FirstOrderCurve(NeutralCurve):
         mu = -np.arctan2(dw, rho)
         dmu = -(ddw * rho - dw * dw) / (rho * rho + dw * dw)
         return _polar_frame(rho, dw, psi, dpsi, psi + mu, dpsi + dmu)
+
+    def _d_point(self, phi: FloatArray) -> FloatArray:
+        """dP/dphi alone, by the operations :meth:`frame` uses for it (the same numbers; the
+        length integral needs no normal angle)."""
+        phi = np.asarray(phi, dtype=float)
+        rm, w0 = self.neutral_radius, self.w0
+        w = w0 * self.shape.value(phi)
+        dw = w0 * self.shape.value(phi, 1)
+        v = -w0 * self.shape.integral(phi)
+        rho = rm + w
+        psi = phi + v / rm
+        dpsi = 1.0 - w / rm
+        s, c = np.sin(psi), np.cos(psi)
+        return np.stack([dw * s + rho * dpsi * c, dw * c - rho * dpsi * s], axis=-1)
 
 
 class ExactCurve(NeutralCurve):
