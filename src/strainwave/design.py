@@ -119,12 +119,6 @@ def design(
         shift = flexspline_shift_sections(
             params, curves, planar.profile, tolerances, names, partial
         )
-    profiles = [data["profile"] for data in partial]
-    spreads = (
-        kinematics_spreads(params, list(w0s), list(positions), sampling, profiles, tolerances)
-        if extras
-        else [{}] * n
-    )
 
     # 2. per section: backlash maps against the spatial and the planar CS, and the checks
     offsets = pitch_offsets(geom.z1, step)
@@ -161,12 +155,16 @@ def design(
                 planar_flanks=m.planar_flanks,
                 radial_clearance=rc,
                 engaged_pairs=pairs_stats(m.pairs_spatial),
-                kinematics_spread=spreads[k],
+                kinematics_spread={},  # below, once every section is known to work
             )
         )
     require_blank_outside_roots(
         params.cup.circular_spline_outer_radius, [s.profile.root_radius for s in sections]
     )
+    if extras:  # the other kinematics model's envelopes of every section, in one solve
+        profiles = [s.profile for s in sections]
+        spreads = kinematics_spreads(params, w0s, positions, sampling, profiles, tolerances)
+        sections = [replace(s, kinematics_spread=k) for s, k in zip(sections, spreads, strict=True)]
 
     # 3. the three compensations side by side; the chosen one is the result
     sm = shift_meshing if shift is not None else None
