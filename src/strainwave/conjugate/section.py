@@ -199,7 +199,9 @@ def kinematics_spreads(
     other = Kinematics.EXACT if an.kinematics is Kinematics.FIRST_ORDER else Kinematics.FIRST_ORDER
     p2 = replace(params, analysis=replace(an, kinematics=other))
     curves = [section_curve(p2, w0, tolerances, x) for w0, x in zip(w0s, positions, strict=True)]
-    labels = [f"section at z = {x:.3f} mm, {other.value} kinematics" for x in positions]
+    labels = [
+        f"section at {x:.2f} mm from the diaphragm, {other.value} kinematics" for x in positions
+    ]
     envs = section_envelopes(curves, sampling, geom, tolerances, labels)
     return [
         _spread(params, other.value, env, profile)
