@@ -69,8 +69,8 @@ class ReferenceConjugateProfile:
 
 @pytest.fixture(scope="module")
 def profile_calls():
-    """Every half_angle / normal_factor call of a DCTA design: (profile, method, radius copy,
-    side, result copy), in call order."""
+    """Every half_angle / normal_factor value of a DCTA design (a gap_terms call gives one of
+    each): (profile, method, radius copy, side, result copy), in call order."""
     calls = []
     half, normal = ConjugateProfile.half_angle, ConjugateProfile.normal_factor
 
@@ -84,9 +84,18 @@ def profile_calls():
         calls.append((self, "normal_factor", np.array(radius, dtype=float), side, np.array(out)))
         return out
 
+    def rec_gap(self, radius, side):  # the backlash blocks: both from one evaluation
+        eta, nf = gap(self, radius, side)
+        r = np.array(radius, dtype=float)
+        calls.append((self, "half_angle", r, side, np.array(eta)))
+        calls.append((self, "normal_factor", r, side, np.array(nf)))
+        return eta, nf
+
+    gap = ConjugateProfile.gap_terms
     mp = pytest.MonkeyPatch()
     mp.setattr(ConjugateProfile, "half_angle", rec_half)
     mp.setattr(ConjugateProfile, "normal_factor", rec_normal)
+    mp.setattr(ConjugateProfile, "gap_terms", rec_gap)
     try:
         design(_cheap_dcta())
     finally:
@@ -109,51 +118,30 @@ def test_profile_bit_for_bit_against_separate_spline_evaluations(profile_calls):
     assert {m for _, m, *_ in profile_calls} == {"half_angle", "normal_factor"}
 
 
-def test_profile_kept_evaluation_is_keyed_on_the_array_and_side(profile_calls):
-    """The evaluation kept by half_angle serves only the same (live) array object and side,
-    and is dropped with that array."""
-    import gc
-
+def test_profile_gap_terms_and_separate_calls_on_any_shape(profile_calls):
+    """gap_terms, half_angle and normal_factor equal the separate spline evaluations on any
+    array shape (2-D blocks are evaluated column by column), a scalar and a list, and after a
+    pickle round trip."""
     prof = next(p for p, m, r, *_ in profile_calls if m == "normal_factor" and r.ndim == 2)
     ref = ReferenceConjugateProfile(prof)
     rng = np.random.default_rng(3)
     r = rng.uniform(prof.tip_radius - 0.1, prof.root_radius + 0.1, (7, 50))
-    other = r[::-1].copy()
-    for side in (1, -1):
-        prof.half_angle(r, side)
-        # another array (equal or not), another side: not the kept values
-        assert np.array_equal(prof.normal_factor(other, side), ref.normal_factor(other, side))
-        assert np.array_equal(prof.half_angle(r[::-1], side), ref.half_angle(other, side))
-        prof.half_angle(r, side)
-        assert np.array_equal(prof.normal_factor(r, -side), ref.normal_factor(r, -side))
-        # the same array and side, several times (the planar profile being the section's own)
-        for _ in range(2):
-            assert np.array_equal(prof.half_angle(r, side), ref.half_angle(r, side))
-            assert np.array_equal(prof.normal_factor(r, side), ref.normal_factor(r, side))
-        assert prof._last.get(r, side) is not None
-    # 2-D arrays are evaluated column by column: views, and other dimensions
-    for arr in (r[:, ::3], r.T, r[2:5], r.reshape(7, 5, 10), r[0]):
+    for arr in (r, r[::-1], r[:, ::3], r.T, r[2:5], r.reshape(7, 5, 10), r[0]):
         for side in (1, -1):
-            assert np.array_equal(prof.half_angle(arr, side), ref.half_angle(arr, side))
-            assert np.array_equal(prof.normal_factor(arr, side), ref.normal_factor(arr, side))
-    # a scalar radius and a list
+            eta, nf = prof.gap_terms(arr, side)
+            assert np.array_equal(eta, ref.half_angle(arr, side))
+            assert np.array_equal(nf, ref.normal_factor(arr, side))
+            assert np.array_equal(prof.half_angle(arr, side), eta)
+            assert np.array_equal(prof.normal_factor(arr, side), nf)
     assert np.array_equal(prof.half_angle(25.5, 1), ref.half_angle(25.5, 1))
     for side in (1, -1):
         got, want = prof.normal_factor(25.5, side), ref.normal_factor(25.5, side)
         assert got == want and type(got) is type(want)
-        prof.half_angle(np.array(25.5), side)
-        got, want = prof.normal_factor(np.array(25.5), side), ref.normal_factor(25.5, side)
+        got = prof.gap_terms(np.array(25.5), side)[1]
         assert got == want and type(got) is type(want)
     assert np.array_equal(prof.normal_factor([25.5, 25.6], -1), ref.normal_factor([25.5, 25.6], -1))
-    # the kept values go with their array; a profile that has evaluated pickles without them
-    prof.half_angle(r, 1)
-    assert prof._last.entry is not None
     back = pickle.loads(pickle.dumps(prof))
-    assert back._last.entry is None
-    assert np.array_equal(back.normal_factor(r, 1), ref.normal_factor(r, 1))
-    del r, arr, other  # (views keep their base alive)
-    gc.collect()
-    assert prof._last.entry is None
+    assert np.array_equal(back.gap_terms(r, 1)[1], ref.normal_factor(r, 1))
 
 
 # --- the swept CS flank (conjugate/swept.py): every sample placed at construction ------------

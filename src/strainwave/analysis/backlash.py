@@ -65,7 +65,10 @@ class CSProfile(Protocol):
         ...
 
     def normal_factor(self, radius: FloatArray, side: int) -> FloatArray:
-        """Normal distance per unit half angle at ``radius`` (mm/rad)."""
+        """Normal distance per unit half angle at ``radius`` (mm/rad).
+
+        A profile may also offer ``gap_terms(radius, side)``, returning both this and
+        :meth:`half_angle` from one evaluation; the backlash kernel then uses it."""
         ...
 
     def theta2(self, side: int) -> float:
@@ -248,7 +251,13 @@ def _window_min(
             delta = (prof.theta2(side) + float(inv(prof.pressure_angle)) - inv_r[rb] - zeta) * rb
         else:
             r = np.sqrt(r2) if r is None else r
-            delta = (prof.half_angle(r, side) - zeta) * prof.normal_factor(r, side)
+            terms = getattr(prof, "gap_terms", None)  # both from one evaluation, if offered
+            eta, nf = (
+                terms(r, side)
+                if terms is not None
+                else (prof.half_angle(r, side), prof.normal_factor(r, side))
+            )
+            delta = (eta - zeta) * nf
         if isinstance(prof, CircularSplineProfile) and prof.tip_relief > 0.0:
             r = np.sqrt(r2) if r is None else r
             out[k] = _relieved_min(prof, r, delta, t)

@@ -10,7 +10,6 @@ FS reaches, the flank continues radially to the root circle.
 from __future__ import annotations
 
 import math
-import weakref
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -408,43 +407,6 @@ class SweptFlank:
         return out, bracket
 
 
-class _LastEvaluation:
-    """The last :meth:`ConjugateProfile.half_angle` evaluation of a profile (``eta`` and
-    ``eta'`` at its radii), for further calls on the very same radius array (see
-    :meth:`ConjugateProfile.normal_factor`).
-
-    The entry ``(weak reference to the radius array, side, values, token)`` is replaced and
-    read as one tuple (two threads sharing a profile at worst miss it) and dropped when that
-    array is freed (a finalizer; the profile keeps no block of radii alive).  Pickles as an
-    empty entry."""
-
-    __slots__ = ("entry",)
-
-    def __init__(self) -> None:
-        self.entry: tuple[weakref.ref[FloatArray], int, FloatArray, object] | None = None
-
-    def __reduce__(self) -> tuple[type[_LastEvaluation], tuple[()]]:
-        return (_LastEvaluation, ())
-
-    def get(self, radius: FloatArray, side: int) -> FloatArray | None:
-        """The kept ``(..., 2)`` values if they are those of this array object and side."""
-        entry = self.entry
-        if entry is not None and entry[1] == side and entry[0]() is radius:
-            return entry[2]
-        return None
-
-    def put(self, radius: FloatArray, side: int, values: FloatArray) -> None:
-        token = object()
-        self.entry = (weakref.ref(radius), side, values, token)
-        weakref.finalize(radius, _LastEvaluation._drop, self, token)
-
-    @staticmethod
-    def _drop(holder: _LastEvaluation, token: object) -> None:
-        entry = holder.entry
-        if entry is not None and entry[3] is token:
-            holder.entry = None
-
-
 @dataclass(frozen=True)
 class ConjugateProfile:
     """A CS tooth space whose flanks are smooth curves ``eta_side(R)`` (PCHIP through samples).
@@ -492,28 +454,26 @@ class ConjugateProfile:
             out.append(PPoly.construct_fast(c, sp.x, extrapolate=True))
         return out[0], out[1]
 
-    @cached_property
-    def _last(self) -> _LastEvaluation:
-        return _LastEvaluation()
+    def _values(self, r: FloatArray, side: int) -> FloatArray:
+        """``(..., 2)``: ``eta`` and ``eta'`` at the radii ``r`` from one evaluation."""
+        spline = self._joint[0 if side > 0 else 1]
+        if r.ndim == 2:
+            # column by column: neighbouring rows of a backlash block (neighbouring positions)
+            # hold nearly the same radii, so scipy's interval search mostly finds the previous
+            # point's interval again (the same values, 10 % sooner)
+            return np.asarray(spline(r.T)).transpose(1, 0, 2)
+        return np.asarray(spline(r))
 
     def half_angle(self, radius: FloatArray, side: int) -> FloatArray:
-        """eta(R) of the flank on ``side`` (rad).
+        """eta(R) of the flank on ``side`` (rad)."""
+        return self._values(np.asarray(radius, dtype=float), side)[..., 0]
 
-        The flank's derivative at the same radii comes out of the same evaluation; both are
-        kept for further calls on the same array (see :meth:`normal_factor`)."""
+    def gap_terms(self, radius: FloatArray, side: int) -> tuple[FloatArray, FloatArray]:
+        """``(half_angle(radius, side), normal_factor(radius, side))`` from one evaluation of
+        the flank and its slope (the backlash kernel's blocks; the same numbers bit for bit)."""
         r = np.asarray(radius, dtype=float)
-        both = self._last.get(r, side)
-        if both is None:
-            spline = self._joint[0 if side > 0 else 1]
-            if r.ndim == 2:
-                # column by column: neighbouring rows of a backlash block (neighbouring
-                # positions) hold nearly the same radii, so scipy's interval search mostly
-                # finds the previous point's interval again (the same values, 10 % sooner)
-                both = np.asarray(spline(r.T)).transpose(1, 0, 2)
-            else:
-                both = np.asarray(spline(r))
-            self._last.put(r, side, both)
-        return both[..., 0]
+        both = self._values(r, side)
+        return both[..., 0], _normal_factor(r, both[..., 1])
 
     @property
     def reference_radius(self) -> float:
@@ -546,26 +506,18 @@ class ConjugateProfile:
         return self.theta2(-1)
 
     def normal_factor(self, radius: FloatArray, side: int) -> FloatArray:
-        """Normal distance per unit angle at R: ``R / sqrt(1 + (R eta'(R))^2)`` (mm/rad).
-
-        When ``radius`` is the very array object (float64) of the last :meth:`half_angle` call
-        on this profile, for the same ``side``, and still alive, ``eta'`` is the derivative that
-        call evaluated (the backlash kernel asks for both on each block of radii, twice when
-        the planar profile is the section's own); a repeated :meth:`half_angle` call on it
-        returns the kept ``eta`` likewise.  An array changed in place between such calls would
-        get the values of its old radii: pass a new array (as the backlash kernel does).
-        """
+        """Normal distance per unit angle at R: ``R / sqrt(1 + (R eta'(R))^2)`` (mm/rad)."""
         r = np.asarray(radius, dtype=float)
-        both = self._last.get(r, side)
-        if both is not None:
-            d = both[..., 1]
-        else:
-            d = np.asarray(self._derivative(side)(r))
-        if r.ndim == 0:
-            return r / np.sqrt(1.0 + (r * d) ** 2)
-        # r / sqrt(1 + (r d)^2), the same operations in place
-        out = np.multiply(r, d)
-        np.square(out, out=out)
-        out += 1.0
-        np.sqrt(out, out=out)
-        return np.divide(r, out, out=out)
+        return _normal_factor(r, np.asarray(self._derivative(side)(r)))
+
+
+def _normal_factor(r: FloatArray, d: FloatArray) -> FloatArray:
+    """``r / sqrt(1 + (r d)^2)`` (mm/rad) for the radii ``r`` and the flank slopes ``d``, the
+    operations in place for an array."""
+    if r.ndim == 0:
+        return r / np.sqrt(1.0 + (r * d) ** 2)
+    out = np.multiply(r, d)
+    np.square(out, out=out)
+    out += 1.0
+    np.sqrt(out, out=out)
+    return np.divide(r, out, out=out)
