@@ -168,8 +168,8 @@ def evaluate(
 
     try:
         params = params_from_dict(design_dict or {})
-        # the FS-shift variant only when a collected field reads it (its own backlash maps
-        # are 40 % of a design); every other figure is the same bit for bit
+        # the FS-shift variant only when a collected field reads it (its secant and its own
+        # backlash maps are about 40 % of a design); every other figure is the same bit for bit
         result = design(params, variants=any(f.startswith("variants") for f in fields))
         rd = result_to_dict(result)
         chk = None
