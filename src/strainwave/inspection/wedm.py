@@ -28,7 +28,7 @@ import numpy as np
 
 from ..analysis.backlash import CSProfile
 from ..conventions import FloatArray
-from ..io.tables import fmt, write_csv
+from ..io.tables import fmt_column, write_csv
 
 __all__ = [
     "CHORD_TOLERANCE",
@@ -166,21 +166,21 @@ CSV_COLUMNS = (
 
 def write_edm_csv(data: dict[str, Any], path: Path) -> Path:
     """Both contours side by side, one row per corresponding vertex pair."""
-    v1, v2 = data["first"], data["last"]
+    v1, v2 = np.asarray(data["first"], dtype=float), np.asarray(data["last"], dtype=float)
+    columns = (
+        fmt_column(data["fraction"], 12),
+        fmt_column(v1[:, 0], DECIMALS),
+        fmt_column(v1[:, 1], DECIMALS),
+        fmt_column(v1[:, 2], 12),
+        fmt_column(v2[:, 0], DECIMALS),
+        fmt_column(v2[:, 1], DECIMALS),
+        fmt_column(v2[:, 2], 12),
+    )
     rows = (
-        [
-            str(i),
-            str(data["space"][i]),
-            data["segment"][i],
-            fmt(data["fraction"][i], 12),
-            fmt(v1[i, 0], DECIMALS),
-            fmt(v1[i, 1], DECIMALS),
-            fmt(v1[i, 2], 12),
-            fmt(v2[i, 0], DECIMALS),
-            fmt(v2[i, 1], DECIMALS),
-            fmt(v2[i, 2], 12),
-        ]
-        for i in range(v1.shape[0])
+        [str(i), str(space), segment, *cells]
+        for i, (space, segment, *cells) in enumerate(
+            zip(data["space"], data["segment"], *columns, strict=True)
+        )
     )
     return write_csv(path, CSV_COLUMNS, rows)
 

@@ -43,7 +43,7 @@ import numpy as np
 from ..analysis.backlash import CSProfile
 from ..conventions import FloatArray
 from ..results import SectionResult
-from .tables import fmt, write_csv
+from .tables import fmt_column, write_csv
 
 if TYPE_CHECKING:
     from ezdxf.document import Drawing
@@ -224,15 +224,16 @@ def flank_chord_error(profile: CSProfile, tol: float = CHORD_TOLERANCE, probes: 
 
 
 def _vertex_rows(v: FloatArray, seg: list[str]) -> Iterator[list[str]]:
-    for i, ((x, y, b), s) in enumerate(zip(v, seg, strict=True)):
-        yield [
-            str(i),
-            fmt(x, DECIMALS),
-            fmt(y, DECIMALS),
-            fmt(math.hypot(x, y), DECIMALS),
-            fmt(b, 12),
-            s,
-        ]
+    v = np.asarray(v, dtype=float)
+    xy = v[:, :2].tolist()
+    columns = (
+        fmt_column(v[:, 0], DECIMALS),
+        fmt_column(v[:, 1], DECIMALS),
+        fmt_column([math.hypot(x, y) for x, y in xy], DECIMALS),
+        fmt_column(v[:, 2], 12),
+    )
+    for i, (x, y, r, b, s) in enumerate(zip(*columns, seg, strict=True)):
+        yield [str(i), x, y, r, b, s]
 
 
 VERTEX_COLUMNS = ("vertex", "x_mm", "y_mm", "radius_mm", "bulge", "segment")
@@ -246,24 +247,20 @@ def write_section_profile_csv(section: SectionResult, path: Path) -> Path:
 
 def write_conjugate_csv(section: SectionResult, path: Path) -> Path:
     """Theoretical conjugate points of both flanks, space 0, with their fit deviation (um)."""
-    rows = []
+    rows: list[list[str]] = []
     for side, name in ((1, "right"), (-1, "left")):
         e = section.envelope[side]
-        dev = section.fit[side].deviation
         order = np.argsort(e.radius)
-        for i in order:
-            x, y = e.points[i]
-            rows.append(
-                [
-                    name,
-                    fmt(e.t[i], 9),
-                    fmt(math.degrees(e.phi[i]), 6),
-                    fmt(x, DECIMALS),
-                    fmt(y, DECIMALS),
-                    fmt(math.hypot(x, y), DECIMALS),
-                    fmt(dev[i] * 1e3, 6),
-                ]
-            )
+        pts = e.points[order]
+        columns = (
+            fmt_column(e.t[order], 9),
+            fmt_column([math.degrees(p) for p in e.phi[order].tolist()], 6),
+            fmt_column(pts[:, 0], DECIMALS),
+            fmt_column(pts[:, 1], DECIMALS),
+            fmt_column([math.hypot(x, y) for x, y in pts.tolist()], DECIMALS),
+            fmt_column(section.fit[side].deviation[order] * 1e3, 6),
+        )
+        rows += ([name, *cells] for cells in zip(*columns, strict=True))
     return write_csv(
         path, ("flank", "t", "phi_deg", "x_mm", "y_mm", "radius_mm", "deviation_um"), rows
     )

@@ -31,6 +31,7 @@ __all__ = [
     "write_engaged_pairs",
     "write_csv",
     "fmt",
+    "fmt_column",
 ]
 
 SECTION_COLUMNS = (
@@ -77,6 +78,23 @@ def fmt(value: float, decimals: int = 6) -> str:
     if s.lstrip("-").strip("0.") == "":
         s = s.lstrip("-")
     return s
+
+
+def fmt_column(values: Iterable[float] | np.ndarray, decimals: int = 6) -> list[str]:
+    """:func:`fmt` of every value, the same strings, for a whole column at once.
+
+    ``format`` of a float already spells ``nan`` / ``inf`` / ``-inf`` as :func:`fmt` does; only a
+    negative value that rounds to zero (``-0.0000``) needs mending, and only a value smaller than
+    two units of the last place can, so only those are looked at.
+    """
+    a = np.asarray(values, dtype=float).ravel()
+    spec = f".{decimals}f"
+    out = [format(v, spec) for v in a.tolist()]
+    with np.errstate(invalid="ignore"):
+        small = np.signbit(a) & (np.abs(a) < 2.0 * 10.0**-decimals)
+    for i in np.flatnonzero(small | np.isnan(a)).tolist():
+        out[i] = fmt(a[i], decimals)
+    return out
 
 
 def _deg(a: float | None, decimals: int = 4) -> str:
@@ -153,7 +171,7 @@ def write_section_table(result: DesignResult, path: Path) -> Path:
 
 
 def _um(values: np.ndarray) -> list[str]:
-    return [fmt(v * 1e3, 4) for v in values]
+    return fmt_column(np.asarray(values, dtype=float) * 1e3, 4)
 
 
 def write_backlash_map(result: DesignResult, path: Path) -> Path:
@@ -164,8 +182,8 @@ def write_backlash_map(result: DesignResult, path: Path) -> Path:
     """
     g = result.geometry
     cols: list[list[str]] = [
-        [fmt(math.degrees(p), 4) for p in result.phi],
-        [fmt(math.degrees(p), 6) for p in wg_angle(result.phi, g.z1, g.z2)],
+        fmt_column([math.degrees(p) for p in result.phi], 4),
+        fmt_column([math.degrees(p) for p in wg_angle(result.phi, g.z1, g.z2)], 6),
     ]
     header = ["phi_deg", "wg_angle_deg"]
     for s in result.sections:

@@ -20,6 +20,7 @@ from matplotlib.axes import Axes
 from matplotlib.colors import Colormap, ListedColormap, SymLogNorm
 from matplotlib.figure import Figure
 from matplotlib.layout_engine import LayoutEngine
+from matplotlib.ticker import FuncFormatter
 
 __all__ = [
     "RC",
@@ -29,6 +30,8 @@ __all__ = [
     "new_axes",
     "backlash_cmap",
     "backlash_norm",
+    "backlash_colorbar",
+    "plain_log_labels",
     "phi_deg",
     "section_label",
 ]
@@ -164,6 +167,36 @@ def backlash_norm(result) -> SymLogNorm:
                     big = max(big, float(np.max(np.abs(j[f]))) * 1e3)
     vmax = 10 ** math.ceil(math.log10(big))
     return SymLogNorm(linthresh=thr_um, linscale=0.5, vmin=-vmax, vmax=vmax, base=10)
+
+
+def _plain(v: float, _pos: Any = None) -> str:
+    """``100``, ``0.1``, ``−10``: a tick value as a plain number (no mathtext ``10^n``)."""
+    return f"{v:g}".replace("-", "\N{MINUS SIGN}")
+
+
+def plain_log_labels(axis: Any) -> None:
+    """Label a log / symlog ``axis`` with plain numbers (``0.1, 1, 10``) instead of
+    ``10^n``: the values an engineer reads off in um, and no mathtext to typeset (parsing
+    it was an eighth of a figure's drawing time)."""
+    axis.set_major_formatter(FuncFormatter(_plain))
+
+
+def backlash_colorbar(fig: Figure, mappable: Any, axes: Any, norm: SymLogNorm, label: str) -> Any:
+    """The colour bar of a backlash map: ticks at 0, +-threshold and each decade beyond, as
+    plain numbers (um)."""
+    cb = fig.colorbar(mappable, ax=axes, shrink=0.9, extend="neither", pad=0.02)
+    vmax = norm.vmax
+    assert vmax is not None  # backlash_norm always sets both limits
+    ticks = [0.0]
+    v = norm.linthresh
+    while v <= vmax * 1.0001:
+        ticks += [v, -v]
+        v *= 10
+    ticks.sort()
+    cb.set_ticks(ticks)
+    cb.set_ticklabels([_plain(t) for t in ticks])
+    cb.set_label(label)
+    return cb
 
 
 def phi_deg(result) -> np.ndarray:

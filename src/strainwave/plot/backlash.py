@@ -172,14 +172,13 @@ def plot_backlash_map(
             )
     ax.set_ylim(y_edges[0], y_edges[-1])
     ax.set_xlim(*xlim)
+    # the section name beside its position (one tick label: a secondary axis for the names
+    # cost a fifth of the figure's drawing)
     ax.set_yticks(pos)
-    ax.set_yticklabels([f"{p:.2f}" for p in pos])
+    ax.set_yticklabels([f"S{s.index}  {p:.2f}" for s, p in zip(result.sections, pos, strict=True)])
     ax.grid(False)
     ax.set_xlabel("FS tooth position φ from the WG major axis (deg)")
-    ax.set_ylabel("axial position l (mm)")
-    sec = ax.secondary_yaxis("right")
-    sec.set_yticks(pos)
-    sec.set_yticklabels([f"S{result.sections[k].index}" for k in range(len(pos))])
+    ax.set_ylabel("section, axial position l (mm)")
     flank = "right" if side > 0 else "left"
     ax.set_title(f"{design} design, {flank} flank")
     if legend:

@@ -14,7 +14,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from ._style import COLORS, backlash_norm, styled
+from ._style import COLORS, backlash_colorbar, backlash_norm, styled
 from .backlash import (
     core_phi_range,
     flanks_mirror_symmetric,
@@ -60,19 +60,13 @@ def backlash_map_figure(result) -> Figure:
     for ax, design in zip(axs, ("spatial", "planar"), strict=True):
         plot_backlash_map(result, ax, design=design, norm=norm, legend=design == "spatial")
     axs[0].set_xlabel("")
-    cb = fig.colorbar(
-        axs[0].backlash_mappable, ax=list(axs), shrink=0.9, extend="neither", pad=0.02
+    backlash_colorbar(
+        fig,
+        axs[0].backlash_mappable,
+        list(axs),
+        norm,
+        "signed backlash j (μm), log scale beyond ±threshold;  < 0: interference",
     )
-    vmax = norm.vmax
-    assert vmax is not None  # backlash_norm always sets both limits
-    ticks = [0.0]
-    v = norm.linthresh
-    while v <= vmax * 1.0001:
-        ticks += [v, -v]
-        v *= 10
-    cb.set_ticks(sorted(ticks))
-    cb.set_ticklabels([f"{t:g}" for t in sorted(ticks)])
-    cb.set_label("signed backlash j (μm), log scale beyond ±threshold;  < 0: interference")
     fig.suptitle(f"Backlash map ({_mirror_note(result)})", fontsize=9)
     return fig
 

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from ._style import backlash_norm, styled
+from ._style import backlash_colorbar, backlash_norm, plain_log_labels, styled
 from .backlash import core_phi_range, plot_backlash_map
 
 __all__ = ["VARIANT_ORDER", "compensation_figure", "variant_view"]
@@ -78,9 +78,7 @@ def compensation_figure(result: Any) -> Figure:
         zone = math.degrees(variants[name][1])
         ax.set_title(f"{VARIANT_ORDER[name]}; meshing zone {zone:.2f}°", fontsize=8)
         axes.append(ax)
-    fig.colorbar(axes[0].backlash_mappable, ax=axes, shrink=0.9, pad=0.02).set_label(
-        "signed backlash j (μm)"
-    )
+    backlash_colorbar(fig, axes[0].backlash_mappable, axes, norm, "signed backlash j (μm)")
     a_iv = fig.add_subplot(grid[-1, 0])
     a_j = fig.add_subplot(grid[-1, 1])
     pos = np.array([s.axial_position for s in result.sections])
@@ -94,6 +92,7 @@ def compensation_figure(result: Any) -> Figure:
     thr = result.params.analysis.backlash_threshold * 1e3
     a_j.axhspan(-thr, thr, color="0.85", zorder=0, label=f"|j| ≤ {thr:g} μm")
     a_j.set_yscale("symlog", linthresh=max(thr, 1e-3))
+    plain_log_labels(a_j.yaxis)
     a_iv.set_xlabel("axial position l (mm)")
     a_j.set_xlabel("axial position l (mm)")
     a_iv.set_ylabel("longest meshing interval (deg)")
