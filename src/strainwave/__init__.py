@@ -13,6 +13,7 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
+from . import _startup  # noqa: F401  (first: numpy's unused submodules deferred before scipy)
 from .design import DesignResult, SectionResult, design
 from .errors import (
     ConvergenceError,
