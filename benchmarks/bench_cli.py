@@ -4,6 +4,8 @@ start costs, beside references run in the same session.
 Prints medians of several runs of: the bare interpreter (``python -c pass``), the imports every
 design needs (``import numpy, scipy.interpolate, scipy.optimize``: the core calls
 ``CubicSpline`` / ``PchipInterpolator`` and ``scipy.optimize.elementwise.find_root``),
+the same imports after ``src/strainwave/_startup.py`` (which ``import strainwave`` runs first:
+numpy's ``f2py`` and ``testing``, which scipy's array-API layer would otherwise run, deferred),
 ``import strainwave.cli``, ``strainwave --help`` and the design command itself.
 
     .venv/bin/python benchmarks/bench_cli.py [runs]
@@ -19,8 +21,11 @@ import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 TARGET_S = 0.7
+#: strainwave/_startup.py, run on its own: what ``import strainwave`` does before scipy loads
+STARTUP = Path(__file__).resolve().parents[1] / "src" / "strainwave" / "_startup.py"
 
 
 def median_run(cmd: list[str], runs: int) -> float:
@@ -41,6 +46,15 @@ def main() -> int:
             (
                 "import numpy, scipy.interpolate, scipy.optimize",
                 [py, "-c", "import numpy, scipy.interpolate, scipy.optimize"],
+            ),
+            (
+                "the same, numpy.f2py / numpy.testing deferred",
+                [
+                    py,
+                    "-c",
+                    f"import runpy; runpy.run_path({str(STARTUP)!r}); "
+                    "import numpy, scipy.interpolate, scipy.optimize",
+                ],
             ),
             ("import strainwave.cli", [py, "-c", "import strainwave.cli"]),
             ("strainwave --help", [py, "-m", "strainwave", "--help"]),
