@@ -45,3 +45,53 @@ def test_fmt_column_takes_lists_and_empty_columns():
     assert fmt_column([], 4) == []
     assert fmt_column([1.0, -0.00001], 4) == ["1.0000", "0.0000"]
     assert fmt_column(np.array([[1.5], [2.25]]), 1) == ["1.5", "2.2"]  # half to even, as fmt
+
+
+def _saved_bytes(fig, tmp_path, name, pin: bool) -> dict[str, bytes]:
+    from strainwave.plot import _style
+
+    if not pin:  # the saving as it was: every axis label placed automatically
+        real = _style._pin_empty_labels
+        _style._pin_empty_labels = lambda fig: []  # type: ignore[assignment]
+    try:
+        paths = _style.save_figure(fig, tmp_path / name)
+    finally:
+        if not pin:
+            _style._pin_empty_labels = real  # type: ignore[assignment]
+    return {p.suffix: p.read_bytes() for p in paths}
+
+
+@pytest.mark.parametrize("stem", ["backlash_curves", "meshing_snapshot", "compensation"])
+def test_pinned_empty_labels_leave_the_files_byte_identical(seed80, tmp_path, stem):
+    """The empty axis labels are given a fixed place while saving (no sibling tick boxes to
+    compute); the SVG and PNG are the bytes of the automatic placement."""
+    pytest.importorskip("matplotlib")
+    from strainwave.plot import FIGURES
+
+    spec = next(s for s in FIGURES if s.stem == stem)
+    fast = _saved_bytes(spec.build(seed80), tmp_path, "fast", pin=True)
+    slow = _saved_bytes(spec.build(seed80), tmp_path, "slow", pin=False)
+    assert fast.keys() == {".svg", ".png"}
+    assert fast == slow
+
+
+def test_saving_gives_the_automatic_label_placement_back(seed80, tmp_path):
+    pytest.importorskip("matplotlib")
+    from strainwave.plot import FIGURES, save_figure
+
+    spec = next(s for s in FIGURES if s.stem == "backlash_curves")
+    fig = spec.build(seed80)
+    empty = [a for ax in fig.get_axes() for a in (ax.xaxis, ax.yaxis) if not a.label.get_text()]
+    assert empty  # the grid's inner labels are empty: the case this is about
+    save_figure(fig, tmp_path / "a", ("png",))
+    assert all(a._autolabelpos for a in empty)
+    # a label set after saving is placed as on a figure that was never saved before
+    ax = fig.get_axes()[0]
+    ax.set_xlabel("later")
+    save_figure(fig, tmp_path / "b", ("png",))
+    fresh = spec.build(seed80)
+    fresh.get_axes()[0].set_xlabel("later")
+    save_figure(fresh, tmp_path / "c", ("png",))
+    # (a second constrained layout of the same figure moves things by ~1e-14 px)
+    want = fresh.get_axes()[0].xaxis.label.get_position()
+    assert ax.xaxis.label.get_position() == pytest.approx(want, abs=1e-9)

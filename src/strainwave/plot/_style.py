@@ -102,6 +102,7 @@ def save_figure(fig: Figure, base: Path, formats: Sequence[str] = ("svg", "png")
     base.parent.mkdir(parents=True, exist_ok=True)
     out = []
     engine = fig.get_layout_engine()
+    pinned = _pin_empty_labels(fig)
     with mpl.rc_context(RC):
         try:
             if engine is not None:
@@ -114,7 +115,32 @@ def save_figure(fig: Figure, base: Path, formats: Sequence[str] = ("svg", "png")
         finally:
             if fig.get_layout_engine() is not engine:
                 fig.set_layout_engine(engine)
+            _unpin_labels(pinned)
     return out
+
+
+def _pin_empty_labels(fig: Figure) -> list[tuple[Any, Any, Any]]:
+    """Give every axis whose label is empty a fixed label position for the saving.
+
+    matplotlib places an axis label below the tick labels of the axis *and of every axis
+    sharing it*, at each layout pass and each draw, even for an empty label: in a grid of
+    shared axes (the backlash curves, the meshing snapshots) that is most of the tick work.
+    An empty label draws nothing wherever it is, so the files are the same bytes (tested);
+    :func:`_unpin_labels` gives the automatic placement back afterwards."""
+    pinned = []
+    for ax in fig.get_axes():
+        for axis in (ax.xaxis, ax.yaxis):
+            if not axis.label.get_text() and getattr(axis, "_autolabelpos", False):
+                pinned.append((axis, axis.label.get_position(), axis.label.get_transform()))
+                axis.set_label_coords(0.5, 0.5)
+    return pinned
+
+
+def _unpin_labels(pinned: list[tuple[Any, Any, Any]]) -> None:
+    for axis, position, transform in pinned:
+        axis.label.set_transform(transform)
+        axis.label.set_position(position)
+        axis._autolabelpos = True  # what set_label_coords turned off
 
 
 def _lay_out(fig: Figure, engine: LayoutEngine) -> None:
