@@ -85,6 +85,9 @@ _NO_AUTO_LAYOUT: dict[Any, Any] = {
 }
 SVG_METADATA = {"Date": None, "Creator": "strainwave"}
 PNG_METADATA = {"Software": None}
+#: zlib level 3 instead of PIL's 6: a quarter less encoding time for 5 % larger files (the 8
+#: seed-L80 figures: 0.36 -> 0.26 s of CPU, 1.31 -> 1.38 MB)
+PNG_PIL = {"compress_level": 3}
 
 
 def save_figure(fig: Figure, base: Path, formats: Sequence[str] = ("svg", "png")) -> list[Path]:
@@ -109,8 +112,10 @@ def save_figure(fig: Figure, base: Path, formats: Sequence[str] = ("svg", "png")
                 _lay_out(fig, engine)
             for f in fmts:
                 path = base.with_suffix("." + f)
-                meta = PNG_METADATA if f == "png" else SVG_METADATA
-                fig.savefig(path, format=f, metadata=meta)
+                if f == "png":
+                    fig.savefig(path, format=f, metadata=PNG_METADATA, pil_kwargs=PNG_PIL)
+                else:
+                    fig.savefig(path, format=f, metadata=SVG_METADATA)
                 out.append(path)
         finally:
             if fig.get_layout_engine() is not engine:
