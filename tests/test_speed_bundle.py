@@ -50,21 +50,31 @@ def test_fmt_column_takes_lists_and_empty_columns():
 def _saved_bytes(fig, tmp_path, name, pin: bool) -> dict[str, bytes]:
     from strainwave.plot import _style
 
-    if not pin:  # the saving as it was: every axis label placed automatically
-        real = _style._pin_empty_labels
+    real = _style._pin_empty_labels, _style._pin_titles
+    if not pin:  # the saving as it was: every axis label and title placed automatically
         _style._pin_empty_labels = lambda fig: []  # type: ignore[assignment]
+        _style._pin_titles = lambda fig: []  # type: ignore[assignment]
     try:
         paths = _style.save_figure(fig, tmp_path / name)
     finally:
-        if not pin:
-            _style._pin_empty_labels = real  # type: ignore[assignment]
+        _style._pin_empty_labels, _style._pin_titles = real  # type: ignore[assignment]
     return {p.suffix: p.read_bytes() for p in paths}
 
 
-@pytest.mark.parametrize("stem", ["backlash_curves", "meshing_snapshot", "compensation"])
-def test_pinned_empty_labels_leave_the_files_byte_identical(seed80, tmp_path, stem):
-    """The empty axis labels are given a fixed place while saving (no sibling tick boxes to
-    compute); the SVG and PNG are the bytes of the automatic placement."""
+def _stems() -> list[str]:
+    try:
+        from strainwave.plot import FIGURES
+    except ImportError:  # pragma: no cover - the plot extra missing
+        return []
+    return [s.stem for s in FIGURES]
+
+
+@pytest.mark.parametrize("stem", _stems())
+def test_pinned_labels_and_titles_leave_the_files_byte_identical(seed80, tmp_path, stem):
+    """Empty axis labels get a fixed place and titles that nothing can move stay at y = 1
+    while saving (no tick boxes of sibling axes to measure); the SVG and PNG are the bytes of
+    matplotlib's automatic placement, for every bundle figure (the section parameters have a
+    secondary top axis, under which a title must still move)."""
     pytest.importorskip("matplotlib")
     from strainwave.plot import FIGURES
 
@@ -73,6 +83,33 @@ def test_pinned_empty_labels_leave_the_files_byte_identical(seed80, tmp_path, st
     slow = _saved_bytes(spec.build(seed80), tmp_path, "slow", pin=False)
     assert fast.keys() == {".svg", ".png"}
     assert fast == slow
+
+
+@pytest.mark.parametrize("case", ["offset text", "top ticks", "plain"])
+def test_a_title_that_may_move_is_left_to_matplotlib(tmp_path, case):
+    pytest.importorskip("matplotlib")
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    from strainwave.plot import _style
+
+    def build():
+        fig = Figure(figsize=(4, 3), layout="constrained")
+        ax = fig.add_subplot()
+        scale = 1e-7 if case == "offset text" else 1.0  # "1e-7" above the y axis
+        ax.plot(np.arange(5.0), scale * np.arange(5.0) ** 2)
+        if case == "top ticks":
+            ax.xaxis.tick_top()
+        ax.set_title("a title")
+        return fig
+
+    import matplotlib as mpl
+
+    fig = build()
+    with mpl.rc_context(_style.RC):
+        _style._lay_out(fig, fig.get_layout_engine())
+        assert bool(_style._pin_titles(fig)) is (case == "plain")
+    assert _saved_bytes(build(), tmp_path, "a", True) == _saved_bytes(build(), tmp_path, "b", False)
 
 
 def test_saving_gives_the_automatic_label_placement_back(seed80, tmp_path):

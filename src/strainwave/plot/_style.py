@@ -106,10 +106,12 @@ def save_figure(fig: Figure, base: Path, formats: Sequence[str] = ("svg", "png")
     out = []
     engine = fig.get_layout_engine()
     pinned = _pin_empty_labels(fig)
+    pinned_titles: list[tuple[Any, Any, list[Any]]] = []
     with mpl.rc_context(RC):
         try:
             if engine is not None:
                 _lay_out(fig, engine)
+                pinned_titles = _pin_titles(fig)
             for f in fmts:
                 path = base.with_suffix("." + f)
                 if f == "png":
@@ -121,6 +123,7 @@ def save_figure(fig: Figure, base: Path, formats: Sequence[str] = ("svg", "png")
             if fig.get_layout_engine() is not engine:
                 fig.set_layout_engine(engine)
             _unpin_labels(pinned)
+            _unpin_titles(pinned_titles)
     return out
 
 
@@ -139,6 +142,60 @@ def _pin_empty_labels(fig: Figure) -> list[tuple[Any, Any, Any]]:
                 pinned.append((axis, axis.label.get_position(), axis.label.get_transform()))
                 axis.set_label_coords(0.5, 0.5)
     return pinned
+
+
+def _titles(ax: Any) -> tuple[Any, ...]:
+    return (ax.title, ax._left_title, ax._right_title)
+
+
+def _title_may_move(ax: Any) -> bool:
+    """Whether matplotlib's automatic title placement could put ``ax``'s titles anywhere but
+    ``y = 1`` (axes coordinates): an axes with child axes, or one of those it aligns its title
+    with (twins, the figure's title group) with ticks or a label on top or a visible y offset
+    text ("1e-6"), as matplotlib checks them."""
+    if ax.child_axes:
+        return True
+    fig: Any = ax.get_figure(root=False)
+    siblings = set(ax._twinned_axes.get_siblings(ax))
+    siblings |= set(fig._align_label_groups["title"].get_siblings(ax))
+    for a in siblings:
+        if a.xaxis.get_ticks_position() in ("top", "unknown"):
+            return True
+        if a.xaxis.get_label_position() == "top":
+            return True
+        off = a.yaxis.offsetText
+        if off.get_visible() and off.get_text():
+            return True
+    return False
+
+
+def _pin_titles(fig: Figure) -> list[tuple[Any, Any, list[Any]]]:
+    """After the layout: fix at ``y = 1`` the titles that matplotlib would place there anyway.
+
+    Its automatic placement measures the y tick labels of the axes and of every axes it aligns
+    with, for every title, at every draw (a twentieth of the figures' time).  Where nothing
+    can move a title (:func:`_title_may_move`, decided on the laid-out figure, whose ticks and
+    offset texts are those of the draws) it stays at ``y = 1``: the files are the same bytes
+    (tested); :func:`_unpin_titles` gives the automatic placement back."""
+    pinned = []
+    ax: Any
+    for ax in fig.get_axes():
+        titles = _titles(ax)
+        auto = ax._autotitlepos
+        if auto is False or not any(t.get_text() for t in titles) or _title_may_move(ax):
+            continue
+        pinned.append((ax, auto, [t.get_position() for t in titles]))
+        for t in titles:
+            t.set_y(1.0)
+        ax._autotitlepos = False
+    return pinned
+
+
+def _unpin_titles(pinned: list[tuple[Any, Any, list[Any]]]) -> None:
+    for ax, auto, positions in pinned:
+        for t, position in zip(_titles(ax), positions, strict=True):
+            t.set_position(position)
+        ax._autotitlepos = auto
 
 
 def _unpin_labels(pinned: list[tuple[Any, Any, Any]]) -> None:
