@@ -36,6 +36,8 @@ __all__ = [
     "SectionClearance",
     "section_clearance",
     "core_backlash",
+    "design_distance",
+    "DESIGN_DISTANCE_SAMPLES",
     "ruled_backlash_difference",
     "PolylineFlankProfile",
     "MESH_DEFLECTION",
@@ -250,6 +252,13 @@ def _edge_samples(edges, n: int = 200) -> tuple[np.ndarray, np.ndarray]:
     return np.vstack(pts), np.concatenate(owner)
 
 
+#: mm: the edge pairs whose sampled distance is within this of the smallest one get the exact
+#: distance in :func:`section_clearance` (the samples are < 10 um apart on a flank edge).
+_PAIR_MARGIN = 0.02
+#: mm: a further pair replaces the closest samples' pair only when closer by more than this.
+_PAIR_ROUNDING = 1e-9
+
+
 def _exact_distance(e1, e2) -> float:
     from OCP.BRepExtrema import BRepExtrema_DistShapeShape
 
@@ -267,7 +276,8 @@ def section_clearance(
 
     Fast route (CAD-NOTES): slice (sector solids keep it cheap), sample the section edges,
     KD-tree nearest pairs restricted to one side of the space axis and to the radial band of
-    the flanks, then the exact edge-edge distance of the closest pair.
+    the flanks, then the exact edge-edge distance of the closest pair and of every other edge
+    pair whose samples come within ``_PAIR_MARGIN`` of it (the smallest of those distances).
     """
     from scipy.spatial import cKDTree
 
@@ -297,10 +307,21 @@ def section_clearance(
                 raise CadError(f"section {section}: no edges near tooth {i} side {side}")
             tree = cKDTree(cp[mc])
             d, j = tree.query(fp[mf])
+            # every edge pair with a sample pair within _PAIR_MARGIN of the closest one: the
+            # closest samples may lie on a neighbour of the edge that holds the minimum (the
+            # FS tip arc next to its flank, both near a CS corner: 6.22 instead of 5.85 um)
             k = int(np.argmin(d))
-            e_f = fe[fo[mf][k]]
-            e_c = ce[co[mc][j[k]]]
-            out[side][n] = _exact_distance(e_f, e_c)
+            first = (int(fo[mf][k]), int(co[mc][j[k]]))
+            best = _exact_distance(fe[first[0]], ce[first[1]])
+            near = d <= d[k] + _PAIR_MARGIN
+            pairs = set(zip(fo[mf][near].tolist(), co[mc][j[near]].tolist(), strict=True))
+            for a, b in sorted(pairs - {first}):
+                # closer beyond rounding: two edges of one contact both at ~1e-14 mm keep
+                # the closest samples' pair (the value the check had before)
+                x = _exact_distance(fe[a], ce[b])
+                if x < best - _PAIR_ROUNDING:
+                    best = x
+            out[side][n] = best
     phis = tooth_material_angles(geom.z1, geom.z2, wg_angle_rad, idx.tolist())
     return SectionClearance(section, z, idx, phis, out)
 
@@ -327,6 +348,122 @@ def core_backlash(
         [prof],
         result.params.analysis.flank_samples,
     )[0]
+
+
+#: Points of the dense polylines of :func:`design_distance` per flank (FS and CS).
+DESIGN_DISTANCE_SAMPLES = 8001
+
+
+def _point_segments(p: np.ndarray, q: np.ndarray, j: np.ndarray) -> np.ndarray:
+    """Distance (mm) of the points ``p`` ``(k, 2)`` to the polyline ``q`` over the two
+    segments at its vertices ``j`` (the points' nearest vertices)."""
+    best = np.full(len(p), np.inf)
+    for off in (-1, 0):
+        a = np.clip(j + off, 0, len(q) - 2)
+        s0, ab = q[a], q[a + 1] - q[a]
+        w = np.einsum("ij,ij->i", p - s0, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
+        foot = s0 + np.clip(w, 0.0, 1.0)[:, None] * ab
+        best = np.minimum(best, np.hypot(*(p - foot).T))
+    return best
+
+
+def _polyline_distance(p: np.ndarray, q: np.ndarray) -> float:
+    """Smallest distance (mm) between the dense polylines ``p`` and ``q`` (every vertex of
+    each against the segments of the other).  Every 1/400th vertex of each gives a coarse
+    minimum, an upper bound; only the stretches around the coarse vertex pairs within that
+    bound plus the coarse spacings (where any closer fine pair must lie) are then compared
+    vertex to segment."""
+    from scipy.spatial import cKDTree
+
+    step = max(1, len(p) // 400), max(1, len(q) // 400)
+    pc, qc = p[:: step[0]], q[:: step[1]]
+    dc = np.hypot(*(pc[:, None, :] - qc[None, :, :]).transpose(2, 0, 1))
+    upper = float(dc.min())
+    # per coarse vertex: how far the fine vertices of its window (+-1 coarse step) lie from it
+    reach, windows = [], []
+    for x, k in zip((p, q), step, strict=True):
+        win = np.arange(0, len(x), k)[:, None] + np.arange(-k, k + 1)[None, :]
+        win = np.clip(win, 0, len(x) - 1)
+        reach.append(np.hypot(*(x[win] - x[win[:, k]][:, None, :]).transpose(2, 0, 1)).max(axis=1))
+        windows.append(win)
+    ic, jc = np.nonzero(dc <= upper + reach[0][:, None] + reach[1][None, :])
+    sets = [np.unique(windows[0][np.unique(ic)]), np.unique(windows[1][np.unique(jc)])]
+    out = upper
+    for (a, ia), (b, ib) in (((p, sets[0]), (q, sets[1])), ((q, sets[1]), (p, sets[0]))):
+        _, j = cKDTree(b[ib]).query(a[ia])
+        out = min(out, float(_point_segments(a[ia], b, ib[j]).min()))
+    return out
+
+
+def design_distance(
+    result: DesignResult,
+    section: int,
+    teeth: Sequence[int],
+    side: int,
+    wg_angle_rad: float = 0.0,
+    samples: int = DESIGN_DISTANCE_SAMPLES,
+) -> np.ndarray:
+    """The exact FS-CS distance (mm) of the design's own curves in ``section`` for the FS teeth
+    ``teeth`` (tooth i in CS space i, WG at ``wg_angle_rad``) on ``side``: the section's FS
+    flank (:func:`strainwave.cad.solids.fs_geometries`) and its half tip land placed by the
+    kinematics at the tooth's material angle, against the section's CS profile of that space
+    (flank from its tip to its root circle, the tip arc to the middle of the CS tooth and the
+    root arc to the space axis), both as dense polylines of ``samples`` points per flank
+    (``_polyline_distance``); 0 where the FS flank lies beyond the CS flank at some radius (the
+    sections overlap).  No backlash kernel and no B-spline: the reference of the solids'
+    section distance for a non-involute CS (:func:`strainwave.cad.run_checks.clearance_check`).
+    """
+    from ..kinematics.motion import tooth_to_cs
+
+    geom = result.geometry
+    prof = result.sections[section - 1].profile
+    g = fs_geometries(result)[section - 1]
+    curve = result.curves[section - 1]
+    fl = fs_flanks(g, g.rf1)[side]
+    t = np.linspace(fl.t_min, fl.t_max, samples)
+    joints = getattr(fl, "joints", None)
+    if joints is not None:
+        inner = [x for x in joints() if fl.t_min < x < fl.t_max]
+        t = np.unique(np.concatenate([t, inner]))
+    tip_end = float(fl.polar(np.array(fl.t_max))[1])  # tip corner's angle from the tooth axis
+    land = np.linspace(tip_end, 0.0, 401)
+    ra1 = g.ra1
+    local = np.vstack(
+        [
+            fl.points(t),
+            np.stack([side * ra1 * np.sin(land), ra1 * np.cos(land) - g.neutral_radius], -1),
+        ]
+    )
+    ra, rf = prof.tip_radius, prof.root_radius
+    nodes = np.asarray(getattr(prof, "radii", np.empty(0)), dtype=float)
+    at_nodes = nodes[(nodes > ra) & (nodes < rf)]  # the profile's own nodes (its corners)
+    R = np.unique(np.concatenate([np.linspace(ra, rf, samples), at_nodes]))
+    eta = prof.half_angle(R, side)
+    pitch2 = 2 * math.pi / geom.z2
+    cs = np.vstack(
+        [
+            polar(ra, side * np.linspace(pitch2 / 2, eta[0], 401)),  # tip arc -> flank tip
+            polar(R, side * eta),
+            polar(rf, side * np.linspace(eta[-1], 0.0, 401)),  # root arc -> space axis
+        ]
+    )
+    idx = np.asarray(list(teeth), dtype=int)
+    phis = tooth_material_angles(geom.z1, geom.z2, wg_angle_rad, idx.tolist())
+    placed = tooth_to_cs(curve.frame(phis), np.full(idx.size, wg_angle_rad), local)
+    out = np.empty(idx.size)
+    nf = len(t)
+    for n, i in enumerate(idx):
+        x, y = placed[n, :, 0], placed[n, :, 1]
+        r = np.hypot(x, y)
+        a = np.arctan2(x, y) - i * pitch2  # from the axis of space i
+        fs = polar(r, a)
+        rr, zz = r[:nf], side * a[:nf]
+        band = (rr >= ra) & (rr <= rf)
+        if band.any() and np.min(prof.half_angle(rr[band], side) - zz[band]) < 0.0:
+            out[n] = 0.0
+            continue
+        out[n] = _polyline_distance(fs, cs)
+    return out
 
 
 class PolylineFlankProfile:

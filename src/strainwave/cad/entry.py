@@ -68,7 +68,7 @@ def check_cad_inputs(
 
 #: mm^3: an exact OCC common of the sector solids below this is "none": where the design
 #: touches (zero backlash), solids whose flanks follow it to about 1 um overlap by a few
-#: um^3 (S tooth, 11 teeth: 3.8e-6 mm^3; seed-L80-flexspline-shift: 0.0), while the
+#: um^3 (S tooth, 11 teeth: 1.5e-5 mm^3; seed-L80-flexspline-shift: 0.0), while the
 #: interferences to find are >= 0.1 mm^3 on 11 teeth (planar CS of seed-L50: 0.35 mm^3)
 EXACT_NONE_MM3 = 1e-4
 
@@ -104,13 +104,18 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
             )
     if clear is not None:
         verdict = "ok" if clear["ok"] else "FAIL"
-        lines.append(
+        core_gap = clear.get("core_backlash_vs_design_distance_mm")
+        what = "design backlash" if core_gap is None else "design distance"
+        line = (
             f"section clearance, sections {', '.join(map(str, clear['sections']))}, "
             f"{len(clear['teeth'])} teeth, both flanks: "
             f"min {clear['min_clearance_mm'] * 1e3:.2f} um; "
-            f"solids vs design backlash max |diff| {clear['max_difference_mm'] * 1e3:.3f} um "
+            f"solids vs {what} max |diff| {clear['max_difference_mm'] * 1e3:.3f} um "
             f"over {clear['compared']} flanks (bound 0.5 um): {verdict}"
         )
+        if core_gap is not None:  # a non-involute CS: the engine's first-order backlash
+            line += f"; design backlash vs design distance max |diff| {core_gap * 1e3:.3f} um"
+        lines.append(line)
     return lines
 
 

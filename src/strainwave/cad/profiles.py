@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..analysis.backlash import CSProfile
+from ..analysis.backlash import CircularSplineProfile, CSProfile
 from ..conventions import FloatArray, rotate
 from ..design import fs_flanks
 from ..geometry.gear import GearGeometry
@@ -44,6 +44,10 @@ __all__ = [
     "loop_area",
     "loop_is_ccw",
     "ruled_profile_points",
+    "arc_length_radii",
+    "flank_corner",
+    "corner_counts",
+    "cs_corners",
     "nearest_teeth",
 ]
 
@@ -115,12 +119,121 @@ def _flank_radii(profile: CSProfile, n: int) -> FloatArray:
     return np.linspace(profile.tip_radius, profile.root_radius, n)
 
 
+#: A non-involute CS flank has a corner where its turning angle over a stretch of at most
+#: ``_CORNER_GAP`` (mm) of arc length adds up to more than this (rad): the top of the swept
+#: boundary, where the path of the FS tip corner (tangent to the circle there) meets the
+#: radial continuation to the root circle (0.4-0.9 rad over the stretch for the S tooth and
+#: DCTA presets; the rest of the right angle is the curvature of the path just below it).
+_CORNER_TURN = 0.1
+_CORNER_GAP = 2e-3
+#: The two edges of a flank split at its corner take points graded towards it, arc length
+#: from the corner ~ (parameter distance)^(_GRADE + 1): the kink where the envelope ends a few
+#: um before the corner (the boundary turns into the path of the FS tip corner) lies among
+#: points ~1 um apart (equally spaced points, 18 um apart, left 1.1 um there)
+_GRADE = 2
+
+
+def _dense_flank(profile: CSProfile, side: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``(R, points, s)``: a dense polyline of a non-involute CS flank (4001 equally spaced
+    radii and every node of the profile, so its corners are vertices) and its arc length."""
+    ra, rf = profile.tip_radius, profile.root_radius
+    nodes = np.asarray(getattr(profile, "radii", np.empty(0)), dtype=float)
+    R = np.unique(np.concatenate([np.linspace(ra, rf, 4001), nodes[(nodes > ra) & (nodes < rf)]]))
+    pts = polar(R, side * profile.half_angle(R, side))
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
+    return R, pts, s
+
+
+def flank_corner(profile: CSProfile, side: int) -> float | None:
+    """Radius (mm) of the corner of a non-involute CS flank on ``side``, or None.
+
+    Groups of vertices of the dense polyline (:func:`_dense_flank`) turning > 0.01 rad each,
+    closer than ``_CORNER_GAP`` along it, whose *signed* total turning exceeds
+    ``_CORNER_TURN`` (a zigzag of nearly coincident nodes turns forth and back and cancels);
+    of the group turning most, the vertex turning most that way (a node of the profile)."""
+    R, pts, s = _dense_flank(profile, side)
+    d = np.diff(pts, axis=0)
+    turn = np.diff(np.unwrap(np.arctan2(d[:, 1], d[:, 0])))  # at vertices 1 .. n-2
+    big = np.nonzero(np.abs(turn) > 0.01)[0]
+    best: tuple[float, float] | None = None
+    if big.size == 0:
+        return None
+    for g in np.split(big, np.nonzero(np.diff(s[big + 1]) > _CORNER_GAP)[0] + 1):
+        total = float(turn[g].sum())
+        if abs(total) > _CORNER_TURN and (best is None or abs(total) > best[0]):
+            best = (abs(total), float(R[g[int(np.argmax(turn[g] * np.sign(total)))] + 1]))
+    return None if best is None else best[1]
+
+
+def corner_counts(n: int) -> tuple[int, int]:
+    """Points of the two B-splines of a CS flank split at its corner, for ``n`` points of the
+    whole flank: tip -> corner and corner -> root (the radial continuation to the root circle),
+    sharing the corner point (65 -> 57 + 9)."""
+    n2 = max(5, (n - 1) // 8 + 1)
+    return n - n2 + 1, n2
+
+
+def arc_length_radii(
+    profile: CSProfile, side: int, r0: float, r1: float, n: int, grade: int = 0
+) -> FloatArray:
+    """``n`` radii (mm) from ``r0`` to ``r1`` of points equally spaced along a non-involute
+    CS flank (the B-spline edges are interpolated at equally spaced parameters: points equally
+    spaced along the curve make the parameter its arc length).  ``grade`` > 0: graded towards
+    ``r1`` instead, arc length to it ~ (1 - u)^(grade + 1) for the parameter u; < 0: towards
+    ``r0``, ~ u^(1 - grade).  Every point lies on the profile; the ends are ``r0`` and ``r1``
+    exactly."""
+    R, _, s = _dense_flank(profile, side)
+    s0, s1 = np.interp([r0, r1], R, s)
+    u = np.linspace(0.0, 1.0, n)
+    if grade > 0:  # dense towards r1: s - s1 ~ (1 - u)^(grade + 1)
+        u = 1.0 - (1.0 - u) ** (grade + 1)
+    elif grade < 0:  # dense towards r0
+        u = u ** (1 - grade)
+    out = np.interp(s0 + (s1 - s0) * u, s, R)
+    out[0], out[-1] = r0, r1
+    if np.any(np.diff(out) <= 0.0):
+        raise ValueError("the CS flank points do not run from the tip to the root radius")
+    return out
+
+
+def _conjugate_flank(
+    profile: CSProfile, side: int, n: int, corner: float | None
+) -> list[FloatArray]:
+    """Radii (tip -> root) of the B-spline edges of a non-involute CS flank: one edge of ``n``
+    points equally spaced along it, or two split at ``corner`` (:func:`corner_counts`), their
+    points graded towards the corner (``_GRADE``)."""
+    ra, rf = profile.tip_radius, profile.root_radius
+    if corner is None:
+        return [arc_length_radii(profile, side, ra, rf, n)]
+    n1, n2 = corner_counts(n)
+    return [
+        arc_length_radii(profile, side, ra, corner, n1, _GRADE),
+        arc_length_radii(profile, side, corner, rf, n2, -_GRADE),
+    ]
+
+
+def cs_corners(profiles: Sequence[CSProfile]) -> list[tuple[float, float] | None]:
+    """Per profile ``(right, left)`` corner radii for :func:`cs_loop`, or None for all when a
+    profile is an involute or any flank has no corner: the loops lofted into one solid must
+    have the same edges."""
+    out: list[tuple[float, float] | None] = []
+    for p in profiles:
+        if isinstance(p, CircularSplineProfile):
+            return [None] * len(profiles)
+        right, left = flank_corner(p, 1), flank_corner(p, -1)
+        if right is None or left is None:
+            return [None] * len(profiles)
+        out.append((right, left))
+    return out
+
+
 def cs_loop(
     profile: CSProfile,
     z2: int,
     spaces: Sequence[int] | None = None,
     outer_radius: float | None = None,
     sampling: SamplingParams = DEFAULT_SAMPLING,
+    corners: tuple[float, float] | None = None,
 ) -> list[EdgeSpec]:
     """The CS tooth-ring loop of one section.
 
@@ -129,12 +242,29 @@ def cs_loop(
     z2 spaces (a closed ring; the blank's outer circle is a separate loop).  A list of
     consecutive spaces gives a closed *sector* loop: the tip arcs are cut at the middle of the
     CS teeth around it and closed by radial lines and an arc at ``outer_radius``.
+
+    An involute flank is one B-spline through ``sampling.flank_points`` equally spaced radii.
+    A non-involute flank (the conjugate) takes points equally spaced along it
+    (:func:`arc_length_radii`), and with ``corners`` (the right and left corner radii,
+    :func:`cs_corners`) it is two B-splines split at its corner, their points graded towards
+    it, 6 edges per tooth: no cubic through the points of one edge can turn that corner (65
+    equally spaced radii left the S-tooth flank 2.8 um outside its profile there, where the FS
+    tip touches it at the major axis; now <= 0.23 um anywhere, most of it at a 0.1 rad kink
+    of section 1 and at 2.8 um gaps between the profile's nodes).
     """
     full = spaces is None
     idx = list(range(z2)) if spaces is None else list(spaces)
-    R = _flank_radii(profile, sampling.flank_points)
-    eta_r = profile.half_angle(R, 1)
-    eta_l = profile.half_angle(R, -1)
+    if isinstance(profile, CircularSplineProfile):  # involute: equally spaced radii
+        R_r = [_flank_radii(profile, sampling.flank_points)]
+        R_l = R_r
+    else:  # the conjugate: along the curve, split at its corners
+        n = sampling.flank_points
+        R_r = _conjugate_flank(profile, 1, n, None if corners is None else corners[0])
+        R_l = _conjugate_flank(profile, -1, n, None if corners is None else corners[1])
+    eta_rs = [profile.half_angle(x, 1) for x in R_r]
+    eta_ls = [profile.half_angle(x, -1) for x in R_l]
+    eta_r = np.concatenate(eta_rs)  # [0]: the tip, [-1]: the root
+    eta_l = np.concatenate(eta_ls)
     ra, rf = profile.tip_radius, profile.root_radius
     pitch = 2 * math.pi / z2
     edges: list[EdgeSpec] = []
@@ -148,15 +278,15 @@ def cs_loop(
         )
     for n, j in enumerate(idx):
         a = j * pitch
-        left = polar(R, a - eta_l)
-        right = polar(R[::-1], a + eta_r[::-1])
-        edges.append(EdgeSpec("spline", left))
+        for x, e in zip(R_l, eta_ls, strict=True):  # left flank, tip -> root
+            edges.append(EdgeSpec("spline", polar(x, a - e)))
         edges.append(
             EdgeSpec(
                 "arc", polar(rf, [a - eta_l[-1], a + (eta_r[-1] - eta_l[-1]) / 2, a + eta_r[-1]])
             )
         )
-        edges.append(EdgeSpec("spline", right))
+        for x, e in zip(R_r[::-1], eta_rs[::-1], strict=True):  # right flank, root -> tip
+            edges.append(EdgeSpec("spline", polar(x[::-1], a + e[::-1])))
         t0 = a + eta_r[0]
         if full or n < len(idx) - 1:
             t1 = a + pitch - eta_l[0]
@@ -487,11 +617,17 @@ def ruled_profile_points(
 ) -> FloatArray:
     """The ruled CS flank of space 0 at ``fraction`` of the way from the first to the last
     section (0 = section 1, 1 = section N): the linear interpolation of the points of equal
-    parameter (equal share of the tip -> root span) of the two end-section flanks, ``(n, 2)``.
-    This is exactly the transverse section of the ruled loft of two B-splines with one knot
-    vector."""
+    parameter (equal share of the tip -> root span; for a non-involute flank of its arc length,
+    per piece when both are split at their corners, as :func:`cs_loop` places the loft's
+    points) of the two end-section flanks, ``(n, 2)``.  This is exactly the transverse section
+    of the ruled loft of two B-splines with one knot vector."""
     out = []
     for prof in (first, last):
-        R = np.linspace(prof.tip_radius, prof.root_radius, n)
+        if isinstance(prof, CircularSplineProfile):
+            R = np.linspace(prof.tip_radius, prof.root_radius, n)
+        else:
+            c = cs_corners([first, last])[0 if prof is first else 1]
+            pieces = _conjugate_flank(prof, side, n, None if c is None else c[side < 0])
+            R = np.concatenate([pieces[0], *(x[1:] for x in pieces[1:])])
         out.append(polar(R, side * prof.half_angle(R, side)))
     return (1 - fraction) * out[0] + fraction * out[1]

@@ -13,8 +13,10 @@
   major axis) sliced in sections 1, the middle one and N; the exact FS-CS edge distance per
   tooth and flank (:func:`strainwave.cad.checks.section_clearance`) against the design
   engine's backlash of the same tooth at its material angle
-  (:func:`strainwave.cad.checks.core_backlash`), ``max(j, 0)``; agreement within
-  :data:`CLEARANCE_AGREEMENT`.
+  (:func:`strainwave.cad.checks.core_backlash`), ``max(j, 0)``, for an involute CS, and
+  against the exact distance of the design's curves
+  (:func:`strainwave.cad.checks.design_distance`) for a non-involute one (see
+  :func:`clearance_check`); agreement within :data:`CLEARANCE_AGREEMENT`.
 """
 
 from __future__ import annotations
@@ -25,10 +27,11 @@ from typing import Any
 
 import numpy as np
 
+from ..analysis.backlash import CircularSplineProfile
 from ..design import DesignResult
 from ..enums import Compensation
 from . import CadError
-from .checks import core_backlash, exact_interference, section_clearance
+from .checks import core_backlash, design_distance, exact_interference, section_clearance
 from .solids import build_circular_spline, build_flexspline
 
 __all__ = [
@@ -88,12 +91,24 @@ def clearance_check(
     sections: list[int] | None = None,
     teeth: int = CLEARANCE_TEETH,
 ) -> dict[str, Any]:
-    """Section clearance of the sector solids against the engine's backlash.
+    """Section clearance of the sector solids against the design.
 
     Returns ``{"sections", "teeth", "max_difference_mm", "min_clearance_mm", "compared",
-    "ok"}``: the largest ``|clearance - max(j, 0)|`` over the compared tooth flanks (those
-    the engine finds engaged, finite ``j``), the smallest solid clearance, and whether the
-    largest difference is within :data:`CLEARANCE_AGREEMENT`."""
+    "ok", "per_section"}``: the largest ``|clearance - reference|`` over the compared tooth
+    flanks (those the engine finds engaged, finite backlash ``j``), the smallest solid
+    clearance, and whether the largest difference is within :data:`CLEARANCE_AGREEMENT`.
+
+    The reference is ``max(j, 0)``, the engine's backlash, for an involute CS: there it is the
+    exact normal distance of the flanks (involutes of one base circle are parallel).  For a
+    non-involute CS (the conjugate) the engine's backlash is a first-order normal distance
+    (the angular gap at the FS point's radius times the CS flank's normal factor), which is not
+    the distance where the CS flank turns sharply: next to the major axis of
+    ``s-tooth-100-102`` the FS tip lies 5.85 um from the top corner of the CS flank, the
+    engine says 7.67 um.  The reference is then the exact distance of the design's own curves
+    (:func:`strainwave.cad.checks.design_distance`), and the result also holds
+    ``"reference": "design_distance"``, per flank ``design_distance_mm`` and
+    ``core_backlash_vs_design_distance_mm``, the largest ``|max(j, 0) - distance|`` (reported,
+    not part of ``ok``: it is the engine's, not the solids')."""
     secs = sections if sections is not None else check_sections(len(result.sections))
     # the designed CS: the spatial one, or the planar CS of the other compensations
     spatial = result.params.cup.compensation is Compensation.CIRCULAR_SPLINE
@@ -104,14 +119,23 @@ def clearance_check(
     fs = build_flexspline(result, wg_angle=wg_angle, teeth=teeth)
     idx = fs.meta["teeth"]
     worst, low, compared = 0.0, math.inf, 0
+    core_gap: float | None = None  # non-involute CS: the engine's backlash vs the exact distance
     per: dict[str, Any] = {}
     for k in secs:
         sc = section_clearance(result, fs.shape, cs, k, idx, wg_angle)
+        exact = not isinstance(result.sections[k - 1].profile, CircularSplineProfile)
         rows = {}
         for side in (1, -1):
             core = core_backlash(result, k, sc.phi, side)
             fin = np.isfinite(core)
-            diff = np.abs(sc.clearance[side][fin] - np.maximum(core[fin], 0.0))
+            if exact:
+                ref = design_distance(result, k, idx, side, wg_angle)
+                gap = np.abs(np.maximum(core[fin], 0.0) - ref[fin])
+                if gap.size:
+                    core_gap = max(core_gap or 0.0, float(gap.max()))
+                diff = np.abs(sc.clearance[side][fin] - ref[fin])
+            else:
+                diff = np.abs(sc.clearance[side][fin] - np.maximum(core[fin], 0.0))
             if diff.size:
                 worst = max(worst, float(diff.max()))
             compared += int(fin.sum())
@@ -122,8 +146,10 @@ def clearance_check(
                     None if not f else float(c) for c, f in zip(core, fin, strict=True)
                 ],
             }
+            if exact:
+                rows[str(side)]["design_distance_mm"] = ref.tolist()
         per[str(k)] = rows
-    return {
+    out = {
         "sections": secs,
         "teeth": list(idx),
         "max_difference_mm": worst,
@@ -132,6 +158,10 @@ def clearance_check(
         "ok": compared > 0 and worst <= CLEARANCE_AGREEMENT,
         "per_section": per,
     }
+    if core_gap is not None:
+        out["reference"] = "design_distance"
+        out["core_backlash_vs_design_distance_mm"] = core_gap
+    return out
 
 
 def sector_common(

@@ -1,7 +1,8 @@
 """The solids: spatial / ruled / planar circular spline, deformed flexspline, wave generator.
 
-Construction (CAD-NOTES): per section one closed loop of 4 edges per tooth with the same point
-counts in every section; ThruSections of the loops as a *shell*; the blank's outer cylinder (CS)
+Construction (CAD-NOTES): per section one closed loop of 4 edges per tooth (6 for a conjugate CS
+flank split at its corner, :func:`strainwave.cad.profiles.cs_loop`) with the same point counts
+in every section; ThruSections of the loops as a *shell*; the blank's outer cylinder (CS)
 or the bore loft (FS) and two planar end caps are added and everything is sewn into one solid.
 No boolean is used.  Axial coordinate ``z = l`` (distance from the diaphragm, mm): section k
 lies in ``z = l_k``; the teeth occupy ``L - b <= z <= L``.
@@ -34,6 +35,7 @@ from .profiles import (
     bore_loop,
     bore_points,
     circle_loop,
+    cs_corners,
     cs_loop,
     cs_outer_loop,
     fs_loop,
@@ -234,7 +236,10 @@ def build_circular_spline(
     profiles, zs, ruled = _cs_profiles(result, model)
     spaces = None if teeth is None else meshing_teeth(result, teeth, wg_angle, geom.z2)
     sampling = _for_profile(geom, sampling)
-    loops = [cs_loop(p, geom.z2, spaces, ro, sampling) for p in profiles]
+    corners = cs_corners(profiles)  # non-involute flanks split at their corners
+    loops = [
+        cs_loop(p, geom.z2, spaces, ro, sampling, c) for p, c in zip(profiles, corners, strict=True)
+    ]
     if spaces is None:
         outer = [cs_outer_loop(ro) for _ in zs]
         shape, vol = _solid_and_volume(loops, zs, ruled, outer, True, "inner", with_volume)
