@@ -190,7 +190,8 @@ def test_cs_has_a_body(run):
 
 def test_run_cad_checks_recorded(run):
     """The interference and section-clearance checks ran and agree with the design: no
-    interference beyond the mesh resolution, the solids' clearance = the engine's backlash."""
+    interference beyond the mesh resolution, the solids' clearance = the exact distance of the
+    design's curves (the engine's backlash beside it, reported)."""
     _, _, _, _, report, lines = run
     ch = report["checks"]
     assert ch["interference"]["volume_mm3"]["circular_spline"] < 5e-3  # measured 9e-4
@@ -253,11 +254,12 @@ def test_speed_ups_leave_the_solids_unchanged(run):
     to 5e-11 (recorded with the shoelace as two BLAS dot products, whose cancellation left the
     section areas up to 3e-11 off and dependent on the BLAS thread count; the pairwise sum is
     within 5e-15 of the long-double shoelace: measured moves 6e-13 to 1.4e-11), the clearance
-    check to 1e-9 mm of its recorded 0.0724 um."""
+    check to 1e-9 mm of its recorded 0.00066 um (the solids against the exact distance of the
+    design's curves; 0.0724 um against the engine's in-band backlash before that reference)."""
     _, _, _, _, report, _ = run
     for name, (vol, est) in RECORDED.items():
         e = report["parts"][name]
         assert e["volume_mm3"] == pytest.approx(vol, rel=1e-9), name
         assert e["estimate_mm3"] == pytest.approx(est, rel=5e-11), name
     diff = report["checks"]["section_clearance"]["max_difference_mm"]
-    assert diff == pytest.approx(7.235122175856118e-05, abs=1e-9)
+    assert diff == pytest.approx(6.584624382020496e-07, abs=1e-9)

@@ -411,7 +411,8 @@ def design_distance(
     root arc to the space axis), both as dense polylines of ``samples`` points per flank
     (``_polyline_distance``); 0 where the FS flank lies beyond the CS flank at some radius (the
     sections overlap).  No backlash kernel and no B-spline: the reference of the solids'
-    section distance for a non-involute CS (:func:`strainwave.cad.run_checks.clearance_check`).
+    section distance (:func:`strainwave.cad.run_checks.clearance_check`), for an involute CS
+    too, where the engine's backlash leaves out the FS flank below the CS tip circle.
     """
     from ..kinematics.motion import tooth_to_cs
 

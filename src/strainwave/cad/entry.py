@@ -113,7 +113,7 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
             f"solids vs {what} max |diff| {clear['max_difference_mm'] * 1e3:.3f} um "
             f"over {clear['compared']} flanks (bound 0.5 um): {verdict}"
         )
-        if core_gap is not None:  # a non-involute CS: the engine's first-order backlash
+        if core_gap is not None:  # the engine's backlash vs that distance (reported)
             line += f"; design backlash vs design distance max |diff| {core_gap * 1e3:.3f} um"
         lines.append(line)
     return lines

@@ -11,12 +11,11 @@
   ~3 mm^3 while the exact common of its sectors is 0.
 * **section clearance**: sector solids (:data:`CLEARANCE_TEETH` teeth/spaces around the WG
   major axis) sliced in sections 1, the middle one and N; the exact FS-CS edge distance per
-  tooth and flank (:func:`strainwave.cad.checks.section_clearance`) against the design
-  engine's backlash of the same tooth at its material angle
-  (:func:`strainwave.cad.checks.core_backlash`), ``max(j, 0)``, for an involute CS, and
-  against the exact distance of the design's curves
-  (:func:`strainwave.cad.checks.design_distance`) for a non-involute one (see
-  :func:`clearance_check`); agreement within :data:`CLEARANCE_AGREEMENT`.
+  tooth and flank (:func:`strainwave.cad.checks.section_clearance`) against the exact
+  distance of the design's curves (:func:`strainwave.cad.checks.design_distance`) of the same
+  tooth at its material angle, for every CS; agreement within :data:`CLEARANCE_AGREEMENT`.
+  The design engine's backlash of those flanks (:func:`strainwave.cad.checks.core_backlash`)
+  is compared with that distance and reported (see :func:`clearance_check`).
 """
 
 from __future__ import annotations
@@ -31,13 +30,20 @@ from ..analysis.backlash import CircularSplineProfile
 from ..design import DesignResult
 from ..enums import Compensation
 from . import CadError
-from .checks import core_backlash, design_distance, exact_interference, section_clearance
+from .checks import (
+    DESIGN_DISTANCE_SAMPLES,
+    core_backlash,
+    design_distance,
+    exact_interference,
+    section_clearance,
+)
 from .solids import build_circular_spline, build_flexspline
 
 __all__ = [
     "INTERFERENCE_RESOLUTION",
     "CLEARANCE_AGREEMENT",
     "CLEARANCE_TEETH",
+    "INVOLUTE_DISTANCE_SAMPLES",
     "stl_interference",
     "clearance_check",
     "sector_common",
@@ -54,6 +60,11 @@ INTERFERENCE_RESOLUTION = 2e-2
 CLEARANCE_AGREEMENT = 5e-4
 #: teeth of the sector solids of the clearance check.
 CLEARANCE_TEETH = 11
+#: points per flank of the reference distance for an involute CS (smooth flanks: the
+#: polylines' chords sag < 1e-8 um; 2001 instead of 8001 points moves the 66 values of
+#: robot-ratio50 and seed-L80 by <= 1e-5 um and takes 0.4-0.5 s instead of 1.3 s).  A
+#: non-involute CS keeps :data:`~strainwave.cad.checks.DESIGN_DISTANCE_SAMPLES` (its corner).
+INVOLUTE_DISTANCE_SAMPLES = 2001
 
 
 def _manifold(path: pathlib.Path, shift: np.ndarray):
@@ -94,21 +105,29 @@ def clearance_check(
     """Section clearance of the sector solids against the design.
 
     Returns ``{"sections", "teeth", "max_difference_mm", "min_clearance_mm", "compared",
-    "ok", "per_section"}``: the largest ``|clearance - reference|`` over the compared tooth
-    flanks (those the engine finds engaged, finite backlash ``j``), the smallest solid
-    clearance, and whether the largest difference is within :data:`CLEARANCE_AGREEMENT`.
+    "ok", "per_section", "reference", "core_backlash_vs_design_distance_mm"}``: the largest
+    ``|clearance - reference|`` over the compared tooth flanks (those the engine finds engaged,
+    finite backlash ``j``), the smallest solid clearance, and whether the largest difference is
+    within :data:`CLEARANCE_AGREEMENT`.
 
-    The reference is ``max(j, 0)``, the engine's backlash, for an involute CS: there it is the
-    exact normal distance of the flanks (involutes of one base circle are parallel).  For a
-    non-involute CS (the conjugate) the engine's backlash is a first-order normal distance
-    (the angular gap at the FS point's radius times the CS flank's normal factor), which is not
-    the distance where the CS flank turns sharply: next to the major axis of
-    ``s-tooth-100-102`` the FS tip lies 5.85 um from the top corner of the CS flank, the
-    engine says 7.67 um.  The reference is then the exact distance of the design's own curves
-    (:func:`strainwave.cad.checks.design_distance`), and the result also holds
-    ``"reference": "design_distance"``, per flank ``design_distance_mm`` and
-    ``core_backlash_vs_design_distance_mm``, the largest ``|max(j, 0) - distance|`` (reported,
-    not part of ``ok``: it is the engine's, not the solids')."""
+    The reference is the exact distance of the design's own curves
+    (:func:`strainwave.cad.checks.design_distance`, ``"reference": "design_distance"``, per
+    flank ``design_distance_mm``), for an involute and a non-involute CS alike.  The engine's
+    backlash ``max(j, 0)`` (per flank ``core_backlash_mm``) is not that distance everywhere:
+
+    * involute CS: ``j`` is the normal distance to the CS involute of the FS flank points
+      *within the CS radii* (``ra2 <= R <= rf2``).  Where its minimum sits on the CS tip circle
+      (the teeth entering or leaving mesh), the FS flank continues below that circle towards
+      the CS tip corner and comes closer to it than ``j`` says: robot-ratio50, section 9,
+      tooth -5, right flank: ``j`` = 135.190 um, the distance (solids and a brute-force
+      evaluation) 133.079 um; seed-L80 0.072 um at its tooth -5;
+    * non-involute CS (the conjugate): ``j`` is a first-order normal distance (the angular gap
+      at the FS point's radius times the CS flank's normal factor), which is not the distance
+      where the CS flank turns sharply: next to the major axis of ``s-tooth-100-102`` the FS
+      tip lies 5.85 um from the top corner of the CS flank, the engine says 7.67 um.
+
+    ``core_backlash_vs_design_distance_mm`` is the largest ``|max(j, 0) - distance|``
+    (reported, not part of ``ok``: it is the engine's, not the solids')."""
     secs = sections if sections is not None else check_sections(len(result.sections))
     # the designed CS: the spatial one, or the planar CS of the other compensations
     spatial = result.params.cup.compensation is Compensation.CIRCULAR_SPLINE
@@ -119,23 +138,21 @@ def clearance_check(
     fs = build_flexspline(result, wg_angle=wg_angle, teeth=teeth)
     idx = fs.meta["teeth"]
     worst, low, compared = 0.0, math.inf, 0
-    core_gap: float | None = None  # non-involute CS: the engine's backlash vs the exact distance
+    core_gap = 0.0  # the engine's backlash vs the exact distance (reported)
     per: dict[str, Any] = {}
     for k in secs:
         sc = section_clearance(result, fs.shape, cs, k, idx, wg_angle)
-        exact = not isinstance(result.sections[k - 1].profile, CircularSplineProfile)
         rows = {}
+        involute = isinstance(result.sections[k - 1].profile, CircularSplineProfile)
+        n = INVOLUTE_DISTANCE_SAMPLES if involute else DESIGN_DISTANCE_SAMPLES
         for side in (1, -1):
             core = core_backlash(result, k, sc.phi, side)
             fin = np.isfinite(core)
-            if exact:
-                ref = design_distance(result, k, idx, side, wg_angle)
-                gap = np.abs(np.maximum(core[fin], 0.0) - ref[fin])
-                if gap.size:
-                    core_gap = max(core_gap or 0.0, float(gap.max()))
-                diff = np.abs(sc.clearance[side][fin] - ref[fin])
-            else:
-                diff = np.abs(sc.clearance[side][fin] - np.maximum(core[fin], 0.0))
+            ref = design_distance(result, k, idx, side, wg_angle, samples=n)
+            gap = np.abs(np.maximum(core[fin], 0.0) - ref[fin])
+            if gap.size:
+                core_gap = max(core_gap, float(gap.max()))
+            diff = np.abs(sc.clearance[side][fin] - ref[fin])
             if diff.size:
                 worst = max(worst, float(diff.max()))
             compared += int(fin.sum())
@@ -145,9 +162,8 @@ def clearance_check(
                 "core_backlash_mm": [
                     None if not f else float(c) for c, f in zip(core, fin, strict=True)
                 ],
+                "design_distance_mm": ref.tolist(),
             }
-            if exact:
-                rows[str(side)]["design_distance_mm"] = ref.tolist()
         per[str(k)] = rows
     out = {
         "sections": secs,
@@ -157,10 +173,9 @@ def clearance_check(
         "compared": compared,
         "ok": compared > 0 and worst <= CLEARANCE_AGREEMENT,
         "per_section": per,
+        "reference": "design_distance",
+        "core_backlash_vs_design_distance_mm": core_gap,
     }
-    if core_gap is not None:
-        out["reference"] = "design_distance"
-        out["core_backlash_vs_design_distance_mm"] = core_gap
     return out
 
 
