@@ -52,6 +52,8 @@ Arrays
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -76,3 +78,27 @@ def rotate(x: FloatArray, y: FloatArray, a: FloatArray | float) -> tuple[FloatAr
 def angle_of(x: FloatArray, y: FloatArray) -> FloatArray:
     """Angle of the point (x, y) measured from +y towards +x, in (-pi, pi]."""
     return np.arctan2(x, y)
+
+
+def radii_increase_by_bound(
+    x: FloatArray, y: FloatArray, ux: FloatArray, uy: FloatArray, margin: float = 1e-9
+) -> bool:
+    """Whether a bound proves that the points ``(x[k] + ux[i], y[k] + uy[i])`` lie at strictly
+    increasing distances from the origin along ``k``, for every offset ``i`` at once.
+
+    ``|p_(k+1) + u|^2 - |p_k + u|^2`` is linear in ``u``, so its least value over the box
+    holding every offset is a lower bound for all of them (a few operations per point, not per
+    point and offset).  True where that bound exceeds ``margin`` of the largest squared radius
+    (the rounding of a computed squared radius is ~1e-16 of it): then every offset's computed
+    radii increase strictly.  False says nothing (the exact test has to decide).
+    """
+    if x.size < 2 or ux.size == 0:
+        return True
+    dx, dy = np.diff(x), np.diff(y)
+    base = dx * (x[1:] + x[:-1]) + dy * (y[1:] + y[:-1])
+    ux_lo, ux_hi, uy_lo, uy_hi = float(ux.min()), float(ux.max()), float(uy.min()), float(uy.max())
+    low = base + 2.0 * np.minimum(dx * ux_lo, dx * ux_hi) + 2.0 * np.minimum(dy * uy_lo, dy * uy_hi)
+    reach = float(np.max(np.hypot(x, y))) + math.hypot(
+        max(abs(ux_lo), abs(ux_hi)), max(abs(uy_lo), abs(uy_hi))
+    )
+    return bool(np.min(low) > margin * reach * reach)

@@ -22,7 +22,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from ..conventions import FloatArray, rotate
+from ..conventions import FloatArray, radii_increase_by_bound, rotate
 from ..geometry.involute import inv
 from ..kinematics.motion import tooth_to_cs, tooth_to_cs_xy, wg_angle
 from ..kinematics.neutral_curve import CurveFrame, NeutralCurve
@@ -199,22 +199,53 @@ def backlash_curves(
     m = t.size
     for a in range(0, idx.size, BLOCK_ROWS):
         b = min(a + BLOCK_ROWS, idx.size)
-        u = px[None, :] + ux[a:b, None]
-        v = py[None, :] + uy[a:b, None]
+        bux, buy = ux[a:b], uy[a:b]
+        # every row's radii increase (the general rule): by a bound on the block's tooth
+        # offsets when it proves it, else sample by sample over every column
+        monotone = radii_increase_by_bound(px, py, bux, buy)
+        s0, s1 = _band_columns(px, py, bux, buy, tip, root) if monotone else (0, m)
+        u = px[None, s0:s1] + bux[:, None]
+        v = py[None, s0:s1] + buy[:, None]
         r2 = u * u + v * v
+        monotone = monotone or bool(np.all(r2[:, 1:] > r2[:, :-1]))
         lo, hi = 0, m  # the columns of the block's CS band, one more each side
-        monotone = bool(np.all(r2[:, 1:] > r2[:, :-1]))  # every row (the general rule)
         if monotone:  # each row's samples below a circle are a prefix: count columns
+            # (the columns before s0 lie below the tip circle in every row, those from s1 on
+            # beyond the root circle: the same counts as over every column)
             reach = (r2 >= tip * tip).any(axis=0)  # columns some row has beyond the tip
-            lo = max((int(np.argmax(reach)) if reach.any() else m) - 1, 0)
-            hi = min(int(np.count_nonzero((r2 <= root * root).any(axis=0))) + 1, m)
-            u, v, r2 = u[:, lo:hi], v[:, lo:hi], r2[:, lo:hi]
+            lo = max(s0 + (int(np.argmax(reach)) if reach.any() else m - s0) - 1, 0)
+            hi = min(s0 + int(np.count_nonzero((r2 <= root * root).any(axis=0))) + 1, m)
+            u, v, r2 = u[:, lo - s0 : hi - s0], v[:, lo - s0 : hi - s0], r2[:, lo - s0 : hi - s0]
         zeta = np.arctan2(u, v)
         zeta += offset[a:b, None]
         if side < 0:
             np.negative(zeta, out=zeta)
         out[:, idx[a:b]] = _window_min(profiles, side, r2, zeta, t[lo:hi], monotone)
     return out
+
+
+def _band_columns(
+    px: FloatArray, py: FloatArray, ux: FloatArray, uy: FloatArray, tip: float, root: float
+) -> tuple[int, int]:
+    """Columns ``s0:s1`` of the flank samples ``(px, py)`` that hold the CS band of every row of
+    a block whose rows' radii increase (rows: the samples offset by ``(ux[i], uy[i])``).
+
+    A bound over the box of the offsets: before ``s0`` no row reaches ``0.999999999 tip``, from
+    ``s1`` on every row lies beyond ``1.000000001 root`` (rounding is ~1e-16 of a squared radius),
+    and column ``s0`` is the one before the first that may reach the tip (the window of
+    :func:`backlash_curves` starts there).  Each row's last sample lies beyond the tip (the
+    positions are chosen so), so some column of ``s0:s1`` reaches it."""
+    m = px.size
+    xs = (px + float(ux.min()), px + float(ux.max()))
+    ys = (py + float(uy.min()), py + float(uy.max()))
+    big = np.maximum(xs[0] ** 2, xs[1] ** 2) + np.maximum(ys[0] ** 2, ys[1] ** 2)
+    small_x = np.where((xs[0] <= 0.0) & (xs[1] >= 0.0), 0.0, np.minimum(xs[0] ** 2, xs[1] ** 2))
+    small_y = np.where((ys[0] <= 0.0) & (ys[1] >= 0.0), 0.0, np.minimum(ys[0] ** 2, ys[1] ** 2))
+    may_reach = big >= tip * tip * (1.0 - 1e-9)
+    may_be_below = small_x + small_y <= root * root * (1.0 + 1e-9)
+    c_lo = int(np.argmax(may_reach)) if may_reach.any() else m - 1
+    c_hi = int(m - 1 - np.argmax(may_be_below[::-1])) if may_be_below.any() else -1
+    return max(c_lo - 1, 0), min(c_hi + 2, m)
 
 
 # rows per block of the backlash evaluation: a block's arrays stay in the core's cache and its
@@ -248,7 +279,9 @@ def _window_min(
             if rb not in inv_r:
                 tt = np.sqrt(np.maximum(r2 * (1.0 / (rb * rb)) - 1.0, 0.0))
                 inv_r[rb] = tt - np.arctan(tt)
-            delta = (prof.theta2(side) + float(inv(prof.pressure_angle)) - inv_r[rb] - zeta) * rb
+            delta = np.subtract(prof.theta2(side) + float(inv(prof.pressure_angle)), inv_r[rb])
+            delta -= zeta
+            delta *= rb  # (theta2 + inv(alpha) - inv(R) - zeta) rb, in place
         else:
             r = np.sqrt(r2) if r is None else r
             terms = getattr(prof, "gap_terms", None)  # both from one evaluation, if offered
@@ -257,7 +290,8 @@ def _window_min(
                 if terms is not None
                 else (prof.half_angle(r, side), prof.normal_factor(r, side))
             )
-            delta = (eta - zeta) * nf
+            delta = np.subtract(eta, zeta)
+            delta *= nf  # (eta - zeta) * nf, one temporary fewer
         if isinstance(prof, CircularSplineProfile) and prof.tip_relief > 0.0:
             r = np.sqrt(r2) if r is None else r
             out[k] = _relieved_min(prof, r, delta, t)

@@ -16,7 +16,7 @@ from functools import cached_property
 import numpy as np
 from scipy.interpolate import PchipInterpolator, PPoly
 
-from ..conventions import FloatArray, rotate
+from ..conventions import FloatArray, radii_increase_by_bound, rotate
 from ..errors import GeometryError
 from ..kinematics.motion import wg_angle
 from ..kinematics.neutral_curve import NeutralCurve
@@ -127,28 +127,14 @@ class SweptFlank:
                 raise GeometryError("the FS flank is not radially monotone in the CS frame")
 
     def _monotone_by_bound(self) -> bool:
-        """Whether a bound proves every placed flank radially monotone.
-
-        A sample ``p`` placed at a position lies at ``|p + u|`` from the CS centre, ``u`` the
-        tooth origin turned back by the tooth rotation; ``|p_(k+1) + u|^2 - |p_k + u|^2`` is
-        linear in ``u``, so its least value over the box that holds every position's ``u`` is
-        a lower bound for all positions at once (a few operations per sample, not per placed
-        sample).  True where that bound exceeds 1e-9 of the largest squared radius (rounding is
-        1e-16 of it): then every row's computed radii increase strictly."""
+        """Whether a bound proves every placed flank radially monotone
+        (:func:`~strainwave.conventions.radii_increase_by_bound` on the tooth origins turned back
+        by the tooth rotation: a sample ``p`` placed at a position lies at ``|p + u|`` from the
+        CS centre)."""
         bx, by, c, s, _ = self._placed
-        x, y = self._px, self._py
-        if x.size < 2 or self.phi.size == 0:
+        if self.phi.size == 0:
             return True
-        ux, uy = c * bx - s * by, s * bx + c * by
-        dx, dy = np.diff(x), np.diff(y)
-        base = dx * (x[1:] + x[:-1]) + dy * (y[1:] + y[:-1])
-        low = (
-            base
-            + 2.0 * np.minimum(dx * ux.min(), dx * ux.max())
-            + 2.0 * np.minimum(dy * uy.min(), dy * uy.max())
-        )
-        scale = float(max(np.max(self._r_first), np.max(self._r_last))) ** 2
-        return bool(np.min(low) > 1e-9 * scale)
+        return radii_increase_by_bound(self._px, self._py, c * bx - s * by, s * bx + c * by)
 
     def _block(self, q: int, lo: int, hi: int) -> tuple[int, FloatArray, FloatArray]:
         """Block ``q`` of positions placed over (at least) the sample columns ``lo:hi``:
