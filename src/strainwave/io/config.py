@@ -140,6 +140,11 @@ def params_from_dict(data: dict[str, Any], base_dir: Path | None = None) -> Desi
     """
     if not isinstance(data, dict):
         raise InputError("design file", "must be a TOML document")
+    if "load" in data:  # the load rating's inputs: checked here, used by `strainwave load` only
+        from ..load.params import check_load_table
+
+        check_load_table(data["load"])
+        data = {k: v for k, v in data.items() if k != "load"}
     given: dict[str, Any] = {}
     _walk(data, "", given)
     missing = [f.key for f in spec.fields() if f.required and f.key not in given]

@@ -34,6 +34,7 @@ __all__ = [
     "ResolvedLoad",
     "FLEXSPLINE_STEEL",
     "CIRCULAR_SPLINE_STEEL",
+    "check_load_table",
     "load_params_from_dict",
     "resolve",
 ]
@@ -282,6 +283,21 @@ def _walk(path: str, table: Any, out: dict[str, Any]) -> None:
         else:
             valid = ", ".join(sorted(set(own) | subs))
             raise InputError(f"{path}.{name}", f"unknown key; valid keys: {valid}")
+
+
+def check_load_table(table: Any) -> None:
+    """Check a design file's ``[load]`` table the way ``strainwave load`` reads it (unknown keys,
+    types, ranges, the stiffness limits), ``torque_Nm`` optional (``--torque`` can give it), so
+    that the other commands, which accept the table and ignore it, refuse what ``strainwave
+    load`` would refuse, with the same message.
+
+    Raises
+    ------
+    InputError
+        Naming the ``load.*`` key and its valid range.
+    """
+    given_torque = isinstance(table, dict) and "torque_Nm" in table
+    load_params_from_dict(table, None if given_torque else [1.0])
 
 
 def load_params_from_dict(
