@@ -383,6 +383,29 @@ def test_load_view_rates_the_design_with_progress_and_cancel(seed_page, shots):
     wait_for(page, "strainwave.job.state === 'cancelled'", 60)
 
 
+def test_load_inputs_survive_a_reload_and_go_into_the_design_file(site):
+    """The load form's inputs are part of the page's state: in its URL (a reload or a shared
+    link gives them back) and in the downloaded design file's [load] table."""
+    ctx = _context(site)
+    try:
+        page = open_page(ctx, site["url"] + "/?example=seed-L80&load.phases=8")
+        assert page.input_value("#l-load-phases") == "8"
+        assert "load.phases=8" in page.url
+        page.fill("#l-load-torque_Nm", "20, 50")
+        wait_for(page, "location.search.includes('load.torque_Nm=20%2C+50')")
+        href = page.get_attribute("#dl-design", "href")
+        assert "load.torque_Nm=20%2C+50" in href and "load.phases=8" in href
+        text = page.evaluate("async (h) => (await fetch(h)).text()", href)
+        assert "[load]" in text and "torque_Nm = [20, 50]" in text and "phases = 8" in text
+        page.reload()
+        wait_for(page, "window.strainwave && strainwave.status === 'ok' && strainwave.designs >= 1")
+        assert page.input_value("#l-load-torque_Nm") == "20, 50"
+        assert page.input_value("#l-load-phases") == "8"
+        assert page.errors == []  # type: ignore[attr-defined]
+    finally:
+        ctx.close()
+
+
 def test_offline_no_request_leaves_loopback(site, seed_page):
     base = site["url"] + "/"
     assert site["requests"], "no request recorded"

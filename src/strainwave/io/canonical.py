@@ -13,7 +13,7 @@ from ..params import DesignParams, spec
 from ..params.spec import Field
 from .config import _selection, _walk, preset_text
 
-__all__ = ["params_to_dict", "annotated_toml", "preset_show", "design_key"]
+__all__ = ["params_to_dict", "annotated_toml", "load_table_toml", "preset_show", "design_key"]
 
 
 def params_to_dict(params: DesignParams) -> dict[str, Any]:
@@ -105,6 +105,31 @@ def _comment(f: Field) -> str:
         parts.append(rng.replace(f" {f.unit}", "") if f.unit else rng)
     head = ", ".join(parts)
     return f"# {head + ': ' if head else ''}{f.doc}"
+
+
+def load_table_toml(table: dict[str, Any]) -> str:
+    """A design file's ``[load]`` table (nested, as parsed) as annotated TOML: every key given,
+    in the field spec's order and grouped by sub-table, each with its unit, range and meaning;
+    ``""`` for an empty table.  Parsing the text gives ``{"load": table}`` back."""
+    given: dict[str, Any] = {}
+
+    def walk(node: dict[str, Any], path: str) -> None:
+        for k, v in node.items():
+            if isinstance(v, dict):
+                walk(v, f"{path}.{k}")
+            else:
+                given[f"{path}.{k}"] = v
+
+    walk(table, "load")
+    by_table: dict[str, list[str]] = {}
+    for f in spec.fields("load"):
+        if f.key in given:
+            line = f"{f.name} = {_toml_value(given[f.key])}  {_comment(f)}"
+            by_table.setdefault(f.table, []).append(line)
+    out: list[str] = []
+    for name, lines in by_table.items():
+        out += ["", f"[{name}]", *lines]
+    return "\n".join(out).lstrip("\n") + "\n" if out else ""
 
 
 def annotated_toml(data: dict[str, Any], header: str = "") -> str:

@@ -14,6 +14,7 @@ Routes
 ``GET /api/spec``                  the form, generated from the field spec
 ``GET /api/presets``               preset names
 ``GET /api/init?s=|example=``      form values of a token, a preset or the server's design
+                                   (and the load form's, ``load.KEY=TEXT``)
 ``POST /api/design``               ``{"values": {...}, "curves": [...]}`` -> the error, or the
                                    design's views (``curves``: the backlash curves to send)
                                    (the quick design: no kinematics spread, no FS-shift
@@ -22,7 +23,8 @@ Routes
                                    plus the kinematics spread: SW-KIN-001)
 ``POST /api/snapshot``             ``{"values", "section", "phase"}`` -> the meshing snapshot
 ``GET /api/load-spec``             the load form (the ``[load]`` fields of the spec)
-``GET /api/design-file?s=``        the annotated design file (TOML) of a token
+``GET /api/design-file?s=``        the annotated design file (TOML) of a token, with a
+                                   ``[load]`` table of the ``load.KEY=TEXT`` parameters
 ``POST /api/measured?waves=&name=`` a measured-data CSV (body, <= 256 KiB) -> inline data
 ``POST /api/jobs``                 ``{"kind": "bundle"|"cad"|"load", "values": ..., ...}`` -> job id
 ``GET /api/jobs/{id}``             progress;  ``POST /api/jobs/{id}/cancel``
@@ -165,12 +167,14 @@ def create_app(
     source: str = "preset seed-L80",
     allowed_hosts: list[str] | None = None,
     prewarm_cad: bool = False,
+    initial_load: dict[str, str] | None = None,
 ) -> Starlette:
     """The app; ``initial`` is the design dict the page starts with (default seed-L80).
 
     ``allowed_hosts``: Host header values accepted (default the loopback names: a page on
     another site that rebinds its DNS name to 127.0.0.1 is refused).  ``prewarm_cad``: start
-    the CAD worker with the server.
+    the CAD worker with the server.  ``initial_load``: the load form's values the page starts
+    with (flat ``load.*`` keys, e.g. a design file's ``[load]`` table).
     """
     if initial is None:
         initial = params_to_dict(load_preset("seed-L80"))
@@ -208,20 +212,24 @@ def create_app(
     async def api_presets(request: Request) -> Response:
         return _json({"presets": preset_names()})
 
-    def _init(token: str | None, example: str | None) -> dict[str, Any]:
+    start_load = dict(initial_load or {})
+
+    def _init(token: str | None, example: str | None, load: dict[str, str]) -> dict[str, Any]:
         if token:
-            return {"values": form.flatten(state.decode(token)), "source": "link"}
+            return {"values": form.flatten(state.decode(token)), "source": "link", "load": load}
         if example:
             return {
                 "values": _canonical_flat(load_preset(example)),
                 "source": f"preset {example}",
+                "load": load,
             }
-        return {"values": dict(start_values), "source": source}
+        return {"values": dict(start_values), "source": source, "load": load or start_load}
 
     async def api_init(request: Request) -> Response:
         q = request.query_params
         try:
-            data = await run_in_threadpool(_init, q.get("s"), q.get("example"))
+            load = loadview.form_from_query(q)
+            data = await run_in_threadpool(_init, q.get("s"), q.get("example"), load)
         except InputError as exc:
             return _error(400, str(exc), exc.parameter)
         return _json({"ok": True, **data})
@@ -320,7 +328,7 @@ def create_app(
         except InputError as exc:
             return _error(400, str(exc), exc.parameter)
 
-    def _design_file(token: str) -> tuple[str, str]:
+    def _design_file(token: str, load: dict[str, str]) -> tuple[str, str]:
         v = form.validate(form.flatten(state.decode(token)))
         if v.params is None:
             assert v.error is not None
@@ -330,11 +338,16 @@ def create_app(
             "# strainwave design file, downloaded from `strainwave ui`\n"
             "# run it: strainwave design THIS.toml --out results",
         )
+        extra = loadview.load_file_text(load)  # the load form's inputs, if any were given
+        if extra:
+            text += "\n" + extra
         return text, _SAFE_NAME.sub("_", v.params.name)[:64] or "design"
 
     async def api_design_file(request: Request) -> Response:
+        q = request.query_params
         try:
-            text, name = await run_in_threadpool(_design_file, request.query_params.get("s", ""))
+            load = loadview.form_from_query(q)
+            text, name = await run_in_threadpool(_design_file, q.get("s", ""), load)
         except InputError as exc:
             return _error(400, str(exc), exc.parameter)
         return Response(

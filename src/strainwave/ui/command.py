@@ -62,8 +62,10 @@ def cmd_ui(args: argparse.Namespace) -> int:
     from ..io.canonical import params_to_dict
     from ..io.config import load_config, load_preset
 
+    initial_load: dict[str, str] = {}
     if args.config:
         params, source = load_config(args.config), args.config
+        initial_load = _load_table_of(args.config)
     else:
         name = args.example or "seed-L80"
         params, source = load_preset(name), f"preset {name}"
@@ -74,6 +76,7 @@ def cmd_ui(args: argparse.Namespace) -> int:
         source=source,
         allowed_hosts=hosts,
         prewarm_cad=not args.no_cad_prewarm,
+        initial_load=initial_load,
     )
     try:
         sock = bind(args.host, args.port)
@@ -88,3 +91,15 @@ def cmd_ui(args: argparse.Namespace) -> int:
         sys.stderr.write(f"strainwave ui: listening on {args.host}: reachable from the network\n")
     serve(app, sock)
     return 0
+
+
+def _load_table_of(path: str) -> dict[str, str]:
+    """The load form values of the design file's ``[load]`` table (checked by ``load_config``
+    already), so that the page starts with them."""
+    import tomllib
+
+    from ..io.source import read_source
+    from .loadview import form_from_table
+
+    table = tomllib.loads(read_source(path).text).get("load")
+    return form_from_table(table if isinstance(table, dict) else None)

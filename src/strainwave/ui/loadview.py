@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import tomllib
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +21,16 @@ from ..errors import InputError
 from ..params import spec
 from .form import field_json
 
-__all__ = ["load_form_spec", "load_table", "load_params", "load_work", "load_view"]
+__all__ = [
+    "load_form_spec",
+    "load_table",
+    "load_params",
+    "load_work",
+    "load_view",
+    "form_from_query",
+    "form_from_table",
+    "load_file_text",
+]
 
 
 def load_form_spec() -> dict[str, Any]:
@@ -66,6 +76,75 @@ def load_table(values: Any) -> dict[str, Any]:
             node = node.setdefault(part, {})
         node[f.name] = value
     return out
+
+
+#: characters of one load value accepted from a page URL
+MAX_LOAD_TEXT = 1000
+
+
+def form_from_query(query: Mapping[str, str]) -> dict[str, str]:
+    """The load form values a page URL carries (``load.KEY=TEXT`` query parameters, as typed);
+    other parameters are not the load form's.
+
+    Raises
+    ------
+    InputError
+        An unknown ``load.*`` key, or a value longer than :data:`MAX_LOAD_TEXT`.
+    """
+    out: dict[str, str] = {}
+    for key, value in query.items():
+        if not key.startswith("load."):
+            continue
+        try:
+            known = spec.field(key).scope == "load"
+        except KeyError:
+            known = False
+        if not known:
+            raise InputError(key, "unknown key of the [load] table")
+        if len(value) > MAX_LOAD_TEXT:
+            raise InputError(key, f"{len(value)} characters; at most {MAX_LOAD_TEXT}")
+        out[key] = value
+    return out
+
+
+def form_from_table(table: dict[str, Any] | None) -> dict[str, str]:
+    """The load form values of a design file's ``[load]`` table (checked already): the text a
+    field shows (``20, 50`` for a list, the option of a choice)."""
+    from ..io.canonical import _toml_value
+
+    out: dict[str, str] = {}
+
+    def walk(node: dict[str, Any], path: str) -> None:
+        for k, v in node.items():
+            if isinstance(v, dict):
+                walk(v, f"{path}.{k}")
+            elif isinstance(v, str):
+                out[f"{path}.{k}"] = v
+            elif isinstance(v, list):
+                out[f"{path}.{k}"] = ", ".join(_toml_value(x) for x in v)
+            else:
+                out[f"{path}.{k}"] = _toml_value(v)
+
+    walk(table or {}, "load")
+    return out
+
+
+def load_file_text(values: dict[str, str]) -> str:
+    """The ``[load]`` table of the page's load form values for a downloaded design file: the
+    annotated table when ``strainwave load`` would accept it, else a comment saying which value
+    keeps it out (the design part of the file stays usable); ``""`` without values."""
+    from ..io.canonical import load_table_toml
+    from ..load.params import check_load_table
+
+    if not values:
+        return ""
+    try:
+        table = load_table(values)
+        check_load_table(table)
+    except InputError as exc:
+        one_line = " ".join(str(exc).split())
+        return f"# the page's load inputs are not written ([load]): {one_line}\n"
+    return load_table_toml(table)
 
 
 def load_params(values: Any) -> Any:

@@ -22,6 +22,7 @@ const S = window.strainwave = {
   spec: null, values: {}, applicable: [], seq: 0, designs: 0, result: null, token: null,
   status: 'loading', error: null, lastLatencyMs: null, latencies: [], editTime: null,
   scene: { meshes: 0, triangles: 0 }, job: null, checksFor: 0, snapshot: null, load: null,
+  loadGiven: new Set(),
 };
 
 async function api(path, opts = {}) {
@@ -217,10 +218,8 @@ async function redesign(t0 = performance.now()) {
   S.result = r.result;
   S.token = r.token;
   S.designs += 1;
-  history.replaceState(null, '', '?s=' + r.token);
-  const dl = $('#dl-design');
-  dl.href = '/api/design-file?s=' + r.token;
-  dl.setAttribute('aria-disabled', 'false');
+  syncUrl();
+  $('#dl-design').setAttribute('aria-disabled', 'false');
   const tRender = performance.now();
   render(r.result);
   // latency from the edit to the table and plots on screen (after the next paint)
@@ -545,6 +544,44 @@ async function buildLoadForm() {
   }
   box.append(more);
   $('#l-load-torque_Nm').value = '100';
+  // a load input the user gives (or the link / design file gave) goes into the URL and into the
+  // downloaded design file's [load] table; the prefilled torque does not until it is edited
+  for (const type of ['input', 'change']) {
+    box.addEventListener(type, (ev) => {
+      const row = ev.target.closest('.field');
+      if (!row) return;
+      S.loadGiven.add(row.dataset.key);
+      syncUrl();
+    });
+  }
+}
+
+// the load form's given values as URL parameters (load.KEY=TEXT)
+function loadQuery() {
+  const p = new URLSearchParams();
+  for (const row of document.querySelectorAll('#load-form .field')) {
+    const v = $('input, select', row).value;
+    if (S.loadGiven.has(row.dataset.key) && v !== '') p.append(row.dataset.key, v);
+  }
+  return p.toString();
+}
+
+// the page's state in its URL and in the design-file link: the design token and the load inputs
+function syncUrl() {
+  if (!S.token) return;
+  const lq = loadQuery();
+  const q = 's=' + S.token + (lq ? '&' + lq : '');
+  history.replaceState(null, '', '?' + q);
+  $('#dl-design').href = '/api/design-file?' + q;
+}
+
+function fillLoadForm(values) {
+  for (const [key, text] of Object.entries(values || {})) {
+    const inp = document.getElementById('l-' + key.replaceAll('.', '-'));
+    if (!inp) continue;
+    inp.value = text;
+    S.loadGiven.add(key);
+  }
 }
 
 function loadValues_() {
@@ -618,6 +655,7 @@ async function loadValues(query) {
   }
   S.values = init.values;
   fillForm();
+  fillLoadForm(init.load);
   return true;
 }
 
@@ -636,8 +674,9 @@ async function start() {
   const presets = await api('/api/presets');
   for (const p of presets.presets) $('#preset').append(el('option', { value: p, text: p }));
   const q = new URLSearchParams(location.search);
-  const query = q.get('s') ? 's=' + encodeURIComponent(q.get('s'))
-    : (q.get('example') ? 'example=' + encodeURIComponent(q.get('example')) : '');
+  const load = new URLSearchParams([...q].filter(([k]) => k.startsWith('load.'))).toString();
+  const query = (q.get('s') ? 's=' + encodeURIComponent(q.get('s'))
+    : (q.get('example') ? 'example=' + encodeURIComponent(q.get('example')) : '')) + (load ? '&' + load : '');
   if (await loadValues(query)) await redesign();
 }
 start();
