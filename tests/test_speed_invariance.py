@@ -256,14 +256,21 @@ def reference_backlash_curves(curve, flank, phi, z1, z2, profiles, samples):
         ("s-tooth-100-102", 1e-9),
     ],
 )
-def test_backlash_kernel_equals_the_cs_frame_evaluation(name, tol_mm, preset_result):
+def test_backlash_kernel_equals_the_cs_frame_evaluation(
+    name, tol_mm, preset_result, monkeypatch
+):
     """Every section, both flanks, spatial and planar CS (and a tip-relieved CS on seed-L80):
     the same disengaged positions and backlash to 1e-12 mm (the coordinates are ~50 mm, their
     rounding 7e-15 mm; the kernel works in the tooth's axis frame, so it rounds differently).
     The S tooth's conjugate CS gets 1e-9 mm: its half angle eta(R) is steep where the flank
     turns into the root fillet, which multiplies a one-ulp change of a radius (its largest
-    difference, 1.9e-10 mm, is at a gap of 0.09 mm, far from contact)."""
+    difference, 1.9e-10 mm, is at a gap of 0.09 mm, far from contact).  The reference is the
+    tangent-line gap, so the distance to a conjugate CS's corner (added later, tested against
+    brute force in tests/test_backlash_corner.py) is left out here."""
+    from strainwave.analysis import backlash as bl
     from strainwave.analysis.backlash import backlash_curves
+
+    monkeypatch.setattr(bl, "_corner_gap", lambda *a: None)
     from strainwave.conjugate.section import flank_sampling
     from strainwave.kinematics.section import wg_angle_grid
 

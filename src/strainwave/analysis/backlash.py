@@ -314,8 +314,54 @@ def _window_min(
                 w = (bound - r0) / (r1 - r0)
                 d = delta[rows, cols] * (1 - w) + delta[rows, cols + 1] * w
                 np.minimum.at(best, rows, d)
+        corner = getattr(prof, "corner", None)  # a conjugate CS: its flank's top corner
+        top = corner(side) if corner is not None else None
+        if top is not None:
+            r = np.sqrt(r2) if r is None else r
+            _corner_gap(best, r, zeta, inside, t, top, monotone)
         out[k] = best
     return out
+
+
+CORNER_CAP = 0.05
+"""mm: row minima up to this are compared with the distance to a conjugate CS flank's corner
+(:func:`_corner_gap`); larger ones (teeth far out of mesh) keep the tangent-line gap."""
+
+
+def _corner_gap(
+    best: FloatArray,
+    r: FloatArray,
+    zeta: FloatArray,
+    inside: np.ndarray,
+    t: FloatArray,
+    corner: tuple[float, float],
+    monotone: bool,
+) -> None:
+    """In place: each positive row minimum ``best`` lowered to the distance of the row's flank
+    samples within the CS radii to the CS flank's corner ``(radius, half angle)``, where that
+    is smaller (refined by the parabola through the closest sample and its neighbours).
+
+    The gap ``(eta - zeta) nf`` is the distance to the CS flank's tangent at the sample's own
+    radius.  Where the swept boundary (the path of the FS tip corner) meets the radial
+    continuation to the root circle, the CS flank turns by about a right angle, and an FS tip
+    passing just below that corner is closer to the corner point than to the flank at its own
+    radius: 5.85 instead of 7.67 um for the tooth beside the major axis of s-tooth-100-102
+    (section 5), the distance a brute-force minimisation and the solids give.  A row whose
+    samples all lie further from the corner's radius than its minimum is left alone (the
+    distance to the corner is at least that radial distance), and so is a row whose minimum
+    exceeds :data:`CORNER_CAP` (a tooth far out of mesh)."""
+    rc, ec = corner
+    hi = r[:, -1] if monotone else r.max(axis=1)
+    lo = r[:, 0] if monotone else r.min(axis=1)
+    lower = np.maximum(np.maximum(rc - hi, lo - rc), 0.0)
+    rows = np.nonzero((best > 0.0) & (best <= CORNER_CAP) & (lower < best))[0]
+    if rows.size == 0:
+        return
+    rr, zz = r[rows], zeta[rows]
+    d2 = rr * rr + rc * rc - 2.0 * rc * rr * np.cos(zz - ec)
+    d = np.sqrt(np.maximum(d2, 0.0))
+    d[~inside[rows]] = np.inf  # the flank clearance counts the FS points within the CS radii
+    best[rows] = np.minimum(best[rows], _refined_min(d, t))
 
 
 def _placed_base(

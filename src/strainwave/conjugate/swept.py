@@ -450,6 +450,25 @@ class ConjugateProfile:
             return np.asarray(spline(r.T)).transpose(1, 0, 2)
         return np.asarray(spline(r))
 
+    def corner(self, side: int) -> tuple[float, float] | None:
+        """``(radius mm, half angle rad)`` of the flank's top corner on ``side``: the node from
+        which ``eta`` stays constant up to the root circle (the radial continuation above the
+        highest radius the FS reaches, where the path of the FS tip corner ends); None when the
+        flank has no such continuation.  The backlash kernel measures the distance to it (see
+        :func:`~strainwave.analysis.backlash.backlash_curves`)."""
+        return self._corners[0 if side > 0 else 1]
+
+    @cached_property
+    def _corners(self) -> tuple[tuple[float, float] | None, tuple[float, float] | None]:
+        out: list[tuple[float, float] | None] = []
+        for eta in (self.eta_right, self.eta_left):
+            e = np.asarray(eta)
+            moved = np.nonzero(e != e[-1])[0] if e.size else np.empty(0, dtype=np.intp)
+            k = int(moved[-1]) + 1 if moved.size else 0
+            ok = e.size >= 2 and k < e.size - 1 and moved.size > 0
+            out.append((float(self.radii[k]), float(e[k])) if ok else None)
+        return out[0], out[1]
+
     def half_angle(self, radius: FloatArray, side: int) -> FloatArray:
         """eta(R) of the flank on ``side`` (rad)."""
         return self._values(np.asarray(radius, dtype=float), side)[..., 0]
