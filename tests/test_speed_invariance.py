@@ -256,9 +256,7 @@ def reference_backlash_curves(curve, flank, phi, z1, z2, profiles, samples):
         ("s-tooth-100-102", 1e-9),
     ],
 )
-def test_backlash_kernel_equals_the_cs_frame_evaluation(
-    name, tol_mm, preset_result, monkeypatch
-):
+def test_backlash_kernel_equals_the_cs_frame_evaluation(name, tol_mm, preset_result, monkeypatch):
     """Every section, both flanks, spatial and planar CS (and a tip-relieved CS on seed-L80):
     the same disengaged positions and backlash to 1e-12 mm (the coordinates are ~50 mm, their
     rounding 7e-15 mm; the kernel works in the tooth's axis frame, so it rounds differently).
