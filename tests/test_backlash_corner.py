@@ -16,6 +16,7 @@ import math
 import numpy as np
 import pytest
 
+from brute_distance import flank_distance
 from strainwave.analysis import backlash as bl
 from strainwave.conjugate.section import flank_sampling
 from strainwave.conjugate.swept import ConjugateProfile
@@ -34,31 +35,11 @@ def _brute_distance(result, section: int, tooth: int, side: int) -> float:
     space = 2 * math.pi * tooth / geom.z2
     frame = curve.frame(np.array([phi]))
 
-    def best(t, radii):
+    def fs_points(t):
         p = tooth_to_cs(frame, np.zeros(1), fl.points(t))[0]
-        r = np.hypot(p[:, 0], p[:, 1])
-        a = np.arctan2(p[:, 0], p[:, 1]) - space
-        out = (math.inf, 0.0, 0.0)
-        for k in range(t.size):
-            if not prof.tip_radius <= r[k] <= prof.root_radius:
-                continue
-            rr = radii(r[k])
-            rr = rr[(rr >= prof.tip_radius) & (rr <= prof.root_radius)]
-            ac = side * prof.half_angle(rr, side)
-            d2 = r[k] ** 2 + rr**2 - 2 * r[k] * rr * np.cos(a[k] - ac)
-            j = int(np.argmin(d2))
-            d = math.sqrt(max(float(d2[j]), 0.0))
-            if d < out[0]:
-                out = (d, float(t[k]), float(rr[j]))
-        return out
+        return np.hypot(p[:, 0], p[:, 1]), np.arctan2(p[:, 0], p[:, 1]) - space
 
-    t = np.linspace(fl.t_min, fl.t_max, 4001)
-    dr = 5e-4
-    d, tk, rk = best(t, lambda r: np.arange(r - 0.02, r + 0.02 + dr / 2, dr))
-    h = t[1] - t[0]
-    fine = np.linspace(max(fl.t_min, tk - 2 * h), min(fl.t_max, tk + 2 * h), 401)
-    local = np.linspace(rk - 3 * dr, rk + 3 * dr, 3001)
-    return min(d, best(fine, lambda r: local)[0])
+    return flank_distance(fs_points, fl.t_min, fl.t_max, prof, side, within_cs_radii=True)
 
 
 def _kernel(result, section: int, tooth: int, side: int) -> float:

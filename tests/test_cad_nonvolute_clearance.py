@@ -24,6 +24,7 @@ pytest.importorskip("build123d")
 pytest.importorskip("manifold3d")
 pytest.importorskip("trimesh")
 
+from brute_distance import flank_distance
 from strainwave.cad import checks, solids
 from strainwave.cad.run_checks import CLEARANCE_AGREEMENT, clearance_check
 from strainwave.design import fs_flanks
@@ -60,38 +61,7 @@ def _independent_distance(result, section: int, tooth: int, side: int) -> float:
         a = np.arctan2(p[:, 0], p[:, 1]) - space
         return r, a
 
-    def cs_points(R):
-        return R, side * prof.half_angle(R, side)
-
-    def best(t, radii):
-        """(distance, t, R) of the closest pair of the FS points at ``t`` and the CS points
-        at ``radii(r)`` for each FS point's radius r."""
-        r, a = fs_points(t)
-        out = (math.inf, 0.0, 0.0)
-        for k in range(t.size):
-            R = radii(r[k])
-            R = R[(R >= prof.tip_radius) & (R <= prof.root_radius)]
-            if R.size == 0:
-                continue
-            Rc, ac = cs_points(R)
-            # law of cosines: distance of two points given in polar coordinates
-            d2 = r[k] ** 2 + Rc**2 - 2 * r[k] * Rc * np.cos(a[k] - ac)
-            j = int(np.argmin(d2))
-            d = math.sqrt(max(float(d2[j]), 0.0))
-            if d < out[0]:
-                out = (d, float(t[k]), float(Rc[j]))
-        return out
-
-    t = np.linspace(fl.t_min, fl.t_max, 4001)
-    dr = 5e-4
-    d, tk, rk = best(t, lambda r: np.arange(r - 0.02, r + 0.02 + dr / 2, dr))
-    h = t[1] - t[0]
-    fine = np.linspace(max(fl.t_min, tk - 2 * h), min(fl.t_max, tk + 2 * h), 401)
-    # around the best pair: the CS at 1 nm radius steps (it turns like sqrt(R_top - R) at the
-    # top of its swept boundary, where 0.5 um steps leave gaps of 0.3 um along it)
-    local = np.linspace(rk - 3 * dr, rk + 3 * dr, 3001)
-    d_fine, _, _ = best(fine, lambda r: local)
-    return min(d, d_fine)
+    return flank_distance(fs_points, fl.t_min, fl.t_max, prof, side)
 
 
 @pytest.fixture(scope="module", params=PRESETS)
