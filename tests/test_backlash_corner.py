@@ -52,29 +52,40 @@ def _kernel(result, section: int, tooth: int, side: int) -> float:
     return float(j[0, 0])
 
 
-@pytest.mark.parametrize("tooth, side", [(-1, 1), (1, -1)])
+@pytest.mark.parametrize(
+    "name, tooth, side, lo, hi",
+    [
+        ("s-tooth-100-102", -1, 1, 5.8e-3, 5.9e-3),
+        ("s-tooth-100-102", 1, -1, 5.8e-3, 5.9e-3),
+        ("dcta-100-102", -1, 1, 6.3e-3, 6.4e-3),
+    ],
+)
 def test_the_tooth_beside_the_major_axis_gets_the_distance_to_the_corner(
-    tooth, side, preset_result, monkeypatch
+    name, tooth, side, lo, hi, preset_result, monkeypatch
 ):
-    r = preset_result("s-tooth-100-102")
+    r = preset_result(name)
     want = _brute_distance(r, 5, tooth, side)
     got = _kernel(r, 5, tooth, side)
-    assert 5.8e-3 < want < 5.9e-3  # mm: the figure the solids give as well (docs/cad.md)
+    assert lo < want < hi  # mm: the figure the solids give as well (docs/cad.md)
     assert abs(got - want) < 1e-5, f"kernel {got * 1e3:.4f} um, brute force {want * 1e3:.4f} um"
     # the tangent-line gap alone: 1.8 um more (what the kernel gave before)
     monkeypatch.setattr(bl, "_corner_gap", lambda *a: None)
     assert _kernel(r, 5, tooth, side) - want > 1.5e-3
 
 
-def test_the_corner_is_the_start_of_the_flat_tail_and_survives_results_json(preset_result):
-    r = preset_result("s-tooth-100-102")
+@pytest.mark.parametrize("name", ["s-tooth-100-102", "dcta-100-102"])
+def test_the_corner_is_the_start_of_the_flat_tail_and_survives_results_json(name, preset_result):
+    from strainwave.conjugate.swept import CORNER_TOL
+
+    r = preset_result(name)
     for s in r.sections:
         prof = s.profile
         for side, eta in ((1, prof.eta_right), (-1, prof.eta_left)):
             rc, ec = prof.corner(side)
             k = int(np.searchsorted(prof.radii, rc))
             assert prof.radii[k] == rc and eta[k] == ec
-            assert np.all(eta[k:] == ec) and eta[k - 1] != ec
+            off = np.abs(eta - eta[-1]) * prof.radii
+            assert np.all(off[k:] <= CORNER_TOL) and off[k - 1] > CORNER_TOL
             assert prof.tip_radius < rc < prof.root_radius
         back = _profile_back(
             {

@@ -393,6 +393,11 @@ class SweptFlank:
         return out, bracket
 
 
+CORNER_TOL = 1e-9
+"""mm of arc: flank nodes within this of the radial continuation's angle belong to it
+(:meth:`ConjugateProfile.corner`; rounding is ~1e-14 mm)."""
+
+
 @dataclass(frozen=True)
 class ConjugateProfile:
     """A CS tooth space whose flanks are smooth curves ``eta_side(R)`` (PCHIP through samples).
@@ -452,10 +457,13 @@ class ConjugateProfile:
 
     def corner(self, side: int) -> tuple[float, float] | None:
         """``(radius mm, half angle rad)`` of the flank's top corner on ``side``: the node from
-        which ``eta`` stays constant up to the root circle (the radial continuation above the
-        highest radius the FS reaches, where the path of the FS tip corner ends); None when the
-        flank has no such continuation.  The backlash kernel measures the distance to it (see
-        :func:`~strainwave.analysis.backlash.backlash_curves`)."""
+        which ``eta`` stays constant (to :data:`CORNER_TOL` of arc) up to the root circle, the
+        radial continuation above the highest radius the FS reaches, where the path of the FS
+        tip corner ends; None when the flank has no such continuation.  The backlash kernel
+        measures the distance to it (see
+        :func:`~strainwave.analysis.backlash.backlash_curves`).  Nodes graded towards the top
+        of the swept boundary reach the continuation's angle to rounding, not bit for bit
+        (dcta-100-102: 3.7 um below the first node of the exact tail)."""
         return self._corners[0 if side > 0 else 1]
 
     @cached_property
@@ -463,7 +471,8 @@ class ConjugateProfile:
         out: list[tuple[float, float] | None] = []
         for eta in (self.eta_right, self.eta_left):
             e = np.asarray(eta)
-            moved = np.nonzero(e != e[-1])[0] if e.size else np.empty(0, dtype=np.intp)
+            off = np.abs(e - e[-1]) * self.radii > CORNER_TOL if e.size else np.empty(0, bool)
+            moved = np.nonzero(off)[0]
             k = int(moved[-1]) + 1 if moved.size else 0
             ok = e.size >= 2 and k < e.size - 1 and moved.size > 0
             out.append((float(self.radii[k]), float(e[k])) if ok else None)
