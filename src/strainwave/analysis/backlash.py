@@ -181,7 +181,9 @@ def backlash_curves(
     bands (one more each side) and the tip / root circle crossings follow from each row's first
     sample beyond the circle; other blocks take every column and find crossings one by one.
     The result equals the CS-frame evaluation to rounding (1e-12 mm; the old kernel is kept
-    verbatim in tests/test_speed_invariance.py).
+    verbatim in tests/test_speed_invariance.py).  Against a conjugate CS a row minimum up to
+    :data:`CORNER_CAP` is also compared with the distance to the CS flank's top corner
+    (:func:`_corner_gap`), where the tangent-line gap overstates the clearance.
     """
     phi = np.asarray(phi, dtype=float)
     out = np.full((len(profiles), phi.size), np.inf)
@@ -357,11 +359,18 @@ def _corner_gap(
     rows = np.nonzero((best > 0.0) & (best <= CORNER_CAP) & (lower < best))[0]
     if rows.size == 0:
         return
-    rr, zz = r[rows], zeta[rows]
+    rr = r[rows]
+    c0 = 0  # samples further than CORNER_CAP below the corner cannot come closer than `best`
+    if monotone:  # ... and on increasing rows they are a prefix of every row
+        reach = (rr >= rc - CORNER_CAP).any(axis=0)
+        c0 = max(int(np.argmax(reach)) - 1, 0) if reach.any() else rr.shape[1]
+    if c0 >= rr.shape[1]:
+        return
+    rr, zz = rr[:, c0:], zeta[rows, c0:]
     d2 = rr * rr + rc * rc - 2.0 * rc * rr * np.cos(zz - ec)
     d = np.sqrt(np.maximum(d2, 0.0))
-    d[~inside[rows]] = np.inf  # the flank clearance counts the FS points within the CS radii
-    best[rows] = np.minimum(best[rows], _refined_min(d, t))
+    d[~inside[rows, c0:]] = np.inf  # the flank clearance counts the FS points within the CS radii
+    best[rows] = np.minimum(best[rows], _refined_min(d, t[c0:]))
 
 
 def _placed_base(
