@@ -22,7 +22,7 @@ from strainwave.io.config import load_preset, params_from_dict, preset_text
 from strainwave.load.params import load_params_from_dict
 from strainwave.ui import form, loadview
 from strainwave.ui.app import create_app
-from strainwave.ui.command import _load_table_of
+from strainwave.ui.command import _read_design
 from strainwave.ui.server import running
 
 GIVEN = {
@@ -132,10 +132,12 @@ def test_ui_file_with_a_load_table_starts_the_page_with_it(tmp_path):
         preset_text("seed-L80") + '\n[load]\ntorque_Nm = [20, 50]\n[load.fe]\nplane = "stress"\n',
         encoding="utf-8",
     )
-    assert _load_table_of(str(p)) == {"load.torque_Nm": "20, 50", "load.fe.plane": "stress"}
+    params, load = _read_design(str(p))
+    assert load == {"load.torque_Nm": "20, 50", "load.fe.plane": "stress"}
+    assert design_key(params) == design_key(load_preset("seed-L80"))
     q = tmp_path / "plain.toml"
     q.write_text(preset_text("seed-L80"), encoding="utf-8")
-    assert _load_table_of(str(q)) == {}
+    assert _read_design(str(q))[1] == {}
 
 
 def test_query_helper_refuses_keys_outside_the_load_table():

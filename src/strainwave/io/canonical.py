@@ -13,7 +13,14 @@ from ..params import DesignParams, spec
 from ..params.spec import Field
 from .config import _selection, _walk, preset_text
 
-__all__ = ["params_to_dict", "annotated_toml", "load_table_toml", "preset_show", "design_key"]
+__all__ = [
+    "params_to_dict",
+    "annotated_toml",
+    "load_table_toml",
+    "load_leaves",
+    "preset_show",
+    "design_key",
+]
 
 
 def params_to_dict(params: DesignParams) -> dict[str, Any]:
@@ -107,20 +114,26 @@ def _comment(f: Field) -> str:
     return f"# {head + ': ' if head else ''}{f.doc}"
 
 
-def load_table_toml(table: dict[str, Any]) -> str:
-    """A design file's ``[load]`` table (nested, as parsed) as annotated TOML: every key given,
-    in the field spec's order and grouped by sub-table, each with its unit, range and meaning;
-    ``""`` for an empty table.  Parsing the text gives ``{"load": table}`` back."""
-    given: dict[str, Any] = {}
+def load_leaves(table: dict[str, Any]) -> dict[str, Any]:
+    """``load.KEY`` path -> value of every leaf of a (nested, parsed) ``[load]`` table."""
+    out: dict[str, Any] = {}
 
     def walk(node: dict[str, Any], path: str) -> None:
         for k, v in node.items():
             if isinstance(v, dict):
                 walk(v, f"{path}.{k}")
             else:
-                given[f"{path}.{k}"] = v
+                out[f"{path}.{k}"] = v
 
     walk(table, "load")
+    return out
+
+
+def load_table_toml(table: dict[str, Any]) -> str:
+    """A design file's ``[load]`` table (nested, as parsed) as annotated TOML: every key given,
+    in the field spec's order and grouped by sub-table, each with its unit, range and meaning;
+    ``""`` for an empty table.  Parsing the text gives ``{"load": table}`` back."""
+    given = load_leaves(table)
     by_table: dict[str, list[str]] = {}
     for f in spec.fields("load"):
         if f.key in given:

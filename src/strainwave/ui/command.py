@@ -8,6 +8,10 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ..params import DesignParams
 
 __all__ = ["register", "cmd_ui", "DEFAULT_PORT"]
 
@@ -60,12 +64,12 @@ def cmd_ui(args: argparse.Namespace) -> int:
             f"the web app needs the ui extra ({exc}); pip install 'strainwave[ui]'"
         ) from None
     from ..io.canonical import params_to_dict
-    from ..io.config import load_config, load_preset
+    from ..io.config import load_preset
 
     initial_load: dict[str, str] = {}
     if args.config:
-        params, source = load_config(args.config), args.config
-        initial_load = _load_table_of(args.config)
+        params, initial_load = _read_design(args.config)
+        source = args.config
     else:
         name = args.example or "seed-L80"
         params, source = load_preset(name), f"preset {name}"
@@ -93,13 +97,16 @@ def cmd_ui(args: argparse.Namespace) -> int:
     return 0
 
 
-def _load_table_of(path: str) -> dict[str, str]:
-    """The load form values of the design file's ``[load]`` table (checked by ``load_config``
-    already), so that the page starts with them."""
+def _read_design(path: str) -> tuple[DesignParams, dict[str, str]]:
+    """The design file's parameters and the load form values of its ``[load]`` table (which
+    the loader has checked), so that the page starts with both; the file is read once."""
     import tomllib
 
+    from ..io.config import loads_config
     from ..io.source import read_source
     from .loadview import form_from_table
 
-    table = tomllib.loads(read_source(path).text).get("load")
-    return form_from_table(table if isinstance(table, dict) else None)
+    src = read_source(path)
+    params = loads_config(src.text, src.name, src.base_dir)  # InputError for a bad file
+    table = tomllib.loads(src.text).get("load")
+    return params, form_from_table(table if isinstance(table, dict) else None)

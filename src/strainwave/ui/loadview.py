@@ -110,23 +110,16 @@ def form_from_query(query: Mapping[str, str]) -> dict[str, str]:
 def form_from_table(table: dict[str, Any] | None) -> dict[str, str]:
     """The load form values of a design file's ``[load]`` table (checked already): the text a
     field shows (``20, 50`` for a list, the option of a choice)."""
-    from ..io.canonical import _toml_value
+    from ..io.canonical import _toml_value, load_leaves
 
-    out: dict[str, str] = {}
+    def text(v: Any) -> str:
+        if isinstance(v, str):
+            return v
+        if isinstance(v, list):
+            return ", ".join(_toml_value(x) for x in v)
+        return _toml_value(v)
 
-    def walk(node: dict[str, Any], path: str) -> None:
-        for k, v in node.items():
-            if isinstance(v, dict):
-                walk(v, f"{path}.{k}")
-            elif isinstance(v, str):
-                out[f"{path}.{k}"] = v
-            elif isinstance(v, list):
-                out[f"{path}.{k}"] = ", ".join(_toml_value(x) for x in v)
-            else:
-                out[f"{path}.{k}"] = _toml_value(v)
-
-    walk(table or {}, "load")
-    return out
+    return {key: text(v) for key, v in load_leaves(table or {}).items()}
 
 
 def load_file_text(values: dict[str, str]) -> str:
